@@ -1,0 +1,67 @@
+# poiseuille_control — build / test / workflow entry points.
+#
+# From a clean clone:  `make test`  and  `make paper`  (each installs .venv first if needed).
+
+SHELL       := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+CORES  ?= all
+
+# Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
+THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
+
+.PHONY: help install test paper quick lint bench lock clean-results clean-venv
+
+help:
+	@echo "make test           install .venv (if needed) and run the test suite"
+	@echo "make paper          run the full workflow (config/config.yaml) into results/"
+	@echo "make quick          run the reduced workflow (config/quick.yaml)"
+	@echo "make lint           ruff check"
+	@echo "make bench          run benchmarks/run_all.py"
+	@echo "make lock           regenerate environment.lock from requirements.in"
+	@echo "make clean-results  remove workflow output (keeps results/README.md)"
+	@echo "make clean-venv     remove .venv"
+
+install: $(STAMP)
+
+# Environment: exactly what environment.lock says (hash-checked), plus this package
+# installed editable without dependencies so nothing unhashed sneaks in.
+$(STAMP): environment.lock pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --disable-pip-version-check --require-hashes -r environment.lock
+	$(BIN)/python -m pip install --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(BIN)/python -c "import slycot, control, poiseuille_control; print('control', control.__version__)"
+	touch $@
+
+test: $(STAMP)
+	$(THREAD_ENV) $(BIN)/python -m pytest
+
+paper: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
+
+quick: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests workflow benchmarks
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run_all.py
+
+# Resolve against PyPI only (ignore local pip.conf find-links / extra indexes), so every
+# hash in the lock belongs to a file a fresh machine can download from PyPI.
+lock: $(STAMP)
+	env -u PIP_FIND_LINKS PIP_CONFIG_FILE=/dev/null \
+	  $(BIN)/pip-compile --generate-hashes --allow-unsafe --strip-extras \
+	  --output-file environment.lock requirements.in
+
+clean-results:
+	find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +
+
+clean-venv:
+	rm -rf $(VENV)

@@ -1,0 +1,265 @@
+"""Synchronic and diachronic transient energy bounds (paper section 5.1, eq. 20-27).
+
+epsilon(t) = max_{E(0)=1} E(t) for dx/dt = A x and E = x^H Q x, and theta = max_{t>=0} epsilon(t).
+
+With A = Psi Lambda Psi^-1 the paper's generalised eigenproblem (eq. 26)
+
+    e^{Lambda^H t} Psi^H Q Psi e^{Lambda t} chi = zeta Psi^H Q Psi chi
+
+is solved here in the equivalent well-conditioned form: with the QR factorisation
+S Psi = U R of the energy factor (Q = S^H S), Psi^H Q Psi = R^H R and
+
+    epsilon(t) = max zeta = sigma_max^2(R e^{Lambda t} R^-1),
+
+so the exponential stays diagonal (scalars, as in eq. 26) and Q itself is never inverted.  A
+scan over a logarithmic-plus-linear time grid locates every local maximum; golden-section
+searches (scipy.optimize.minimize_scalar) refine the best brackets.  If the eigenvector basis
+is too ill-conditioned (A defective or nearly so) the same search runs on
+sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+from scipy.optimize import minimize_scalar
+
+# Beyond this condition number of R the eigenvector form loses too many digits.
+EIGENBASIS_CONDITION_LIMIT = 1e10
+SCAN_POINTS_PER_DECADE = 10
+MIN_LINEAR_POINTS = 40
+REFINED_BRACKETS = 3
+# A mode whose contribution to the propagator is below this (relative) is dropped at time t.
+NEGLIGIBLE = 1e-17
+
+
+class UnstableSystemError(ValueError):
+    """The diachronic bound is infinite: A has an eigenvalue with non-negative real part."""
+
+
+@dataclass
+class TransientBound:
+    """epsilon(t) of one system, with the diachronic bound theta found by :meth:`search`."""
+
+    eigenvalues: NDArray[np.complex128]
+    method: str
+    _R: NDArray = field(repr=False)
+    _R_inv: NDArray = field(repr=False)
+    _basis: NDArray = field(repr=False)  # maps modal (R-)coordinates back to states
+    _factor: NDArray = field(repr=False)  # S with E = ||S x||^2
+    _real: bool = field(repr=False)
+    _A_tilde: NDArray | None = field(default=None, repr=False)
+    theta: float = float("nan")
+    t_max: float = float("nan")
+    x_worst: NDArray | None = None
+
+    def propagator(self, t: float) -> NDArray:
+        """Q^1/2 e^{At} Q^-1/2 in an orthonormal energy basis (its 2-norm squared is epsilon)."""
+        if self._A_tilde is not None:
+            return sla.expm(self._A_tilde * t)
+        return (self._R * np.exp(self.eigenvalues * t)[None, :]) @ self._R_inv
+
+    def _propagator_rows(self, t: float) -> NDArray:
+        """The rows of :meth:`propagator` that modes still alive at time t can reach.
+
+        Eigenvalues are sorted slowest first and R is upper triangular, so once the modes
+        k.. have decayed below NEGLIGIBLE, R e^{Lambda t} R^-1 = [R_kk e^{Lambda_k t} R^-1_k.; 0]:
+        the same singular values from a k x n matrix.
+        """
+        if self._A_tilde is not None:
+            return self.propagator(t)
+        decay = np.exp(self.eigenvalues * t)
+        alive = np.flatnonzero(np.abs(decay) * self._mode_weights >= NEGLIGIBLE)
+        k = alive[-1] + 1 if alive.size else 1
+        return (self._R[:k, :k] * decay[None, :k]) @ self._R_inv[:k]
+
+    @property
+    def _mode_weights(self) -> NDArray:
+        return np.linalg.norm(self._R, axis=0) * np.linalg.norm(self._R_inv, axis=1)
+
+    def epsilon(self, t: float | NDArray) -> float | NDArray:
+        """Synchronic transient energy bound epsilon(t) (eq. 20), scalar or array of t."""
+        times = np.atleast_1d(np.asarray(t, dtype=float))
+        values = np.array(
+            [sla.svdvals(self._propagator_rows(ti), check_finite=False)[0] ** 2 for ti in times]
+        )
+        return float(values[0]) if np.ndim(t) == 0 else values
+
+    def frobenius_bounds(self, t: float | NDArray) -> tuple[NDArray, NDArray]:
+        """Lower and upper bounds ||Phi||_F^2 / n <= epsilon <= ||Phi||_F^2 (figure 2)."""
+        times = np.atleast_1d(np.asarray(t, dtype=float))
+        fro = np.array([np.linalg.norm(self.propagator(ti), "fro") ** 2 for ti in times])
+        n = self._R.shape[0]
+        return fro / n, fro
+
+    def worst_initial_condition(self, t: float) -> NDArray:
+        """The unit-energy state X(0) that attains epsilon(t) (X_worst = Psi chi_0,i).
+
+        Real when A is real: the top singular subspace of a real map contains real vectors.
+        """
+        _, _, vh = np.linalg.svd(self._propagator_rows(t))
+        x = self._basis @ vh[0].conj()
+        if self._real:
+            parts = np.stack([x.real, x.imag])
+            gram = (self._factor @ parts.T).T @ (self._factor @ parts.T)
+            _, vecs = np.linalg.eigh(gram)
+            x = vecs[:, -1] @ parts
+        return x / np.linalg.norm(self._factor @ x)
+
+    def search(self, t_scan: NDArray | None = None) -> TransientBound:
+        """Find theta = max_t epsilon(t) (eq. 21), t_max and x_worst; returns self."""
+        t_scan = self.scan_times() if t_scan is None else np.asarray(t_scan, dtype=float)
+        eps_scan = self.epsilon(t_scan)
+        best_t, best_eps = 0.0, 1.0  # epsilon(0) = 1
+        interior = np.flatnonzero(
+            (eps_scan[1:-1] >= eps_scan[:-2]) & (eps_scan[1:-1] >= eps_scan[2:])
+        ) + 1
+        for i in interior[np.argsort(eps_scan[interior])[::-1][:REFINED_BRACKETS]]:
+            t_opt, eps_opt = self._golden(t_scan[i - 1], t_scan[i], t_scan[i + 1], eps_scan[i])
+            if eps_opt > best_eps:
+                best_t, best_eps = t_opt, eps_opt
+        if eps_scan[-1] > best_eps:
+            raise RuntimeError(
+                f"epsilon(t) still rising at the end of the scan (t = {t_scan[-1]:.4g})"
+            )
+        self.theta, self.t_max = best_eps, best_t
+        self.x_worst = self.worst_initial_condition(best_t)
+        return self
+
+    def _golden(self, a: float, b: float, c: float, eps_b: float) -> tuple[float, float]:
+        def negative_epsilon(t: float) -> float:
+            return -self.epsilon(t)
+
+        try:
+            result = minimize_scalar(
+                negative_epsilon, bracket=(a, b, c), method="golden", options={"xtol": 1e-8}
+            )
+        except ValueError:  # flat plateau: the scan point is as good as the search gets
+            return b, eps_b
+        if not (a <= result.x <= c) or -result.fun < eps_b:
+            return b, eps_b
+        return float(result.x), float(-result.fun)
+
+    def scan_times(self) -> NDArray[np.float64]:
+        """Time grid covering every scale of epsilon(t): from the fastest to the slowest mode.
+
+        Upper end: epsilon(t) <= cond(R)^2 exp(2 max Re(lambda) t), which is below
+        epsilon(0) = 1 after ln(cond^2) / (2 |max Re lambda|).  The linear part resolves
+        oscillations at the largest frequency of the modes still alive at mid-horizon.
+        """
+        rates = -self.eigenvalues.real
+        slowest = rates.min()
+        fastest = np.abs(self.eigenvalues).max()
+        kappa = np.linalg.cond(self._R) if self._A_tilde is None else 1e8
+        horizon = max(math.log(max(kappa, math.e) ** 2) / (2 * slowest), 10.0 / fastest)
+        t_lo = 1e-3 / fastest
+        n_log = int(SCAN_POINTS_PER_DECADE * math.log10(horizon / t_lo)) + 2
+        t_log = np.geomspace(t_lo, horizon, n_log)
+        alive = rates < 20.0 / horizon
+        omega = np.ptp(self.eigenvalues.imag[alive]) if alive.sum() > 1 else 0.0
+        n_lin = int(min(2000, max(MIN_LINEAR_POINTS, 8 * omega * horizon / np.pi)))
+        t_lin = np.linspace(0.0, horizon, n_lin)
+        return np.unique(np.concatenate([[0.0], t_log, t_lin]))
+
+
+def _upper_factor(Q: NDArray | None, factor: NDArray | None, n: int) -> NDArray:
+    """A matrix S with Q = S^H S."""
+    if factor is not None:
+        return np.asarray(factor)
+    if Q is None:
+        return np.eye(n)
+    Q = np.asarray(Q)
+    if not np.allclose(Q, Q.conj().T, rtol=1e-10, atol=1e-14 * np.abs(Q).max()):
+        raise ValueError("Q must be symmetric (Hermitian)")
+    try:
+        return sla.cholesky(0.5 * (Q + Q.conj().T), lower=False)
+    except np.linalg.LinAlgError as err:
+        raise ValueError("Q must be positive definite") from err
+
+
+def transient_bound(
+    A: NDArray, Q: NDArray | None = None, *, factor: NDArray | None = None
+) -> TransientBound:
+    """Set up epsilon(t) for dx/dt = A x with energy x^H Q x (or ||factor x||^2).
+
+    Raises :class:`UnstableSystemError` if A is not asymptotically stable.
+    """
+    A = np.asarray(A)
+    if A.ndim != 2 or A.shape[0] != A.shape[1]:
+        raise ValueError(f"A must be square, got shape {A.shape}")
+    n = A.shape[0]
+    S = _upper_factor(Q, factor, n)
+    eigenvalues, Psi = sla.eig(A)
+    order = np.argsort(-eigenvalues.real, kind="stable")
+    eigenvalues, Psi = eigenvalues[order], Psi[:, order]
+    is_real = not np.iscomplexobj(A) or not np.any(A.imag)
+    growth = eigenvalues.real.max()
+    if not growth < 0:
+        raise UnstableSystemError(
+            f"A is not asymptotically stable: max Re(lambda) = {growth:.6g} >= 0, "
+            "so the transient energy bound is infinite"
+        )
+    _, R = np.linalg.qr(S @ Psi)
+    cond = np.linalg.cond(R)
+    if cond < EIGENBASIS_CONDITION_LIMIT:
+        R_inv = sla.solve_triangular(R, np.eye(n))
+        return TransientBound(eigenvalues, "eigensystem", R, R_inv, Psi @ R_inv, S, is_real)
+    # Fall back to eq. 27 in an orthonormal energy basis S = U_S R_S.
+    _, R_S = np.linalg.qr(S)
+    R_S_inv = sla.solve_triangular(R_S, np.eye(n))
+    A_tilde = R_S @ A @ R_S_inv
+    return TransientBound(eigenvalues, "expm", R_S, R_S_inv, R_S_inv, S, is_real, A_tilde)
+
+
+def diachronic_bound(
+    A: NDArray, Q: NDArray | None = None, *, factor: NDArray | None = None
+) -> TransientBound:
+    """theta, t_max and x_worst of dx/dt = A x in the energy norm of Q (eq. 21 and 26)."""
+    return transient_bound(A, Q, factor=factor).search()
+
+
+@dataclass
+class FlowBound:
+    """theta, t_max and the worst initial condition of a flow system, in the paper's states.
+
+    ``x_worst`` is the full complex state of eq. 5A with unit energy, phased so that the
+    vorticity is real where it peaks (the paper's convention, section 6.4).
+    """
+
+    theta: float
+    t_max: float
+    x_worst: NDArray[np.complex128]
+    transient: TransientBound
+
+
+def _phase_vorticity_real(model, x: NDArray) -> NDArray:
+    y = np.cos(np.linspace(0.0, np.pi, 801))
+    eta = model.profiles(x, y)["eta"]
+    peak = eta[np.argmax(np.abs(eta))]
+    return x * (abs(peak) / peak) if abs(peak) > 0 else x
+
+
+def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
+    """Diachronic bound of dx/dt = A x for a system in the model's internal basis.
+
+    ``states`` selects the internal states A acts on (all, or the interior ones of the
+    control-by-velocity form); the energy is the model's Q restricted to them.
+    """
+    from .energy import energy_factor
+
+    factor = energy_factor(model, "internal")[:, states]
+    bound = diachronic_bound(A_internal, factor=factor)
+    x_internal = np.zeros(model.layout.size, dtype=complex)
+    x_internal[states] = bound.x_worst
+    x_worst = _phase_vorticity_real(model, model.to_paper @ x_internal)
+    return FlowBound(bound.theta, bound.t_max, x_worst, bound)
+
+
+def open_loop_bound(model) -> FlowBound:
+    """theta_OL: control by velocity with the wall velocities held at zero (section 5.1)."""
+    sl = model.layout.interior
+    return flow_bound(model, model.A_velocity_internal, sl)

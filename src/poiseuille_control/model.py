@@ -1,0 +1,350 @@
+"""The linear plant model of plane Poiseuille flow with wall transpiration (paper section 3).
+
+For a perturbation exp(i(alpha x + beta z)) about U = 1 - y^2 the linearised Navier-Stokes
+equations reduce to the Orr-Sommerfeld (OS) and Squire equations (k^2 = alpha^2 + beta^2)
+
+    (D^2 - k^2) dv/dt = [-i alpha U (D^2 - k^2) + i alpha U'' + (D^2 - k^2)^2 / R] v
+    d eta/dt          = [-i alpha U + (D^2 - k^2) / R] eta - i beta U' v
+
+with v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0, eta(+-1) = 0 (u = w = 0 on the walls).
+
+State vector (eq. 5A), complex, length 2N - 2::
+
+    x = [a_v,0 .. a_v,N-4 | a_eta,0 .. a_eta,N-2 | v_u | v_l]
+
+v = sum_{n<=N} a_v,n T_n and eta = sum_{n<=N} a_eta,n T_n; the four highest velocity
+coefficients and the two highest vorticity coefficients are eliminated exactly by the boundary
+conditions, so every state vector satisfies them rigorously.  Inputs are the rates of change
+of the wall velocities, u = d/dt [v_u, v_l], so the model contains two integrators.
+
+Collocation: the Squire equation holds at the N - 1 interior Gauss-Lobatto points
+cos(pi k/N).  The OS equation holds at the N - 3 interior Gauss-Lobatto points of degree
+N - 2, cos(pi j/(N-2)), j = 1..N-3.  Collocating OS instead at cos(pi k/N), k = 2..N-2 (the
+paper's wording) produces spurious complex eigenvalue pairs for alpha = 0 that the worst-case
+search exploits; the interior points of the lower degree give a spectrum free of them.
+
+Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise component,
+default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
+
+OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
+
+
+@dataclass(frozen=True)
+class FlowParameters:
+    """Wavenumbers, Reynolds number and discretisation of one model."""
+
+    alpha: float
+    beta: float
+    reynolds: float
+    N: int
+
+    def __post_init__(self) -> None:
+        if isinstance(self.N, bool) or not isinstance(self.N, int | np.integer):
+            raise ValueError(f"N must be an integer, got {self.N!r}")
+        if self.N < 8:
+            raise ValueError(f"N must be >= 8, got {self.N}")
+        for name in ("alpha", "beta", "reynolds"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value!r}")
+        if self.reynolds <= 0:
+            raise ValueError(f"reynolds must be > 0, got {self.reynolds}")
+        if self.alpha**2 + self.beta**2 == 0:
+            raise ValueError("alpha and beta cannot both be zero (k^2 = alpha^2 + beta^2 = 0)")
+
+    @property
+    def k2(self) -> float:
+        return self.alpha**2 + self.beta**2
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Index ranges of the blocks of the complex state vector (eq. 5A)."""
+
+    N: int
+
+    @property
+    def size(self) -> int:
+        return 2 * self.N - 2
+
+    @property
+    def velocity(self) -> slice:
+        return slice(0, self.N - 3)
+
+    @property
+    def vorticity(self) -> slice:
+        return slice(self.N - 3, 2 * self.N - 4)
+
+    @property
+    def wall(self) -> slice:
+        return slice(2 * self.N - 4, 2 * self.N - 2)
+
+    @property
+    def interior(self) -> slice:
+        """Velocity and vorticity coefficients: the states of the control-by-velocity form."""
+        return slice(0, 2 * self.N - 4)
+
+
+def velocity_coefficient_map(N: int) -> NDArray[np.float64]:
+    """Matrix P_v with a_v,0..N = P_v x for the full state x (boundary conditions built in).
+
+    Solves v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0 for a_v,N-3..N.
+    """
+    layout = StateLayout(N)
+    wall = wall_derivative_values(N, 1)
+    constraints = np.vstack([wall[0], wall[1]])  # rows: v(1), v(-1), Dv(1), Dv(-1)
+    kept, eliminated = constraints[:, : N - 3], constraints[:, N - 3 :]
+    rhs_wall = np.zeros((4, 2))
+    rhs_wall[0, 0] = rhs_wall[1, 1] = 1.0
+    solve = sla.lu_factor(eliminated)
+    P = np.zeros((N + 1, layout.size))
+    P[: N - 3, layout.velocity] = np.eye(N - 3)
+    P[N - 3 :, layout.velocity] = -sla.lu_solve(solve, kept)
+    P[N - 3 :, layout.wall] = sla.lu_solve(solve, rhs_wall)
+    return P
+
+
+def vorticity_coefficient_map(N: int) -> NDArray[np.float64]:
+    """Matrix P_eta with a_eta,0..N = P_eta x; eta(+-1) = 0 eliminates a_eta,N-1 and a_eta,N."""
+    layout = StateLayout(N)
+    wall = wall_derivative_values(N, 0)[0]
+    kept, eliminated = wall[:, : N - 1], wall[:, N - 1 :]
+    P = np.zeros((N + 1, layout.size))
+    P[: N - 1, layout.vorticity] = np.eye(N - 1)
+    P[N - 1 :, layout.vorticity] = -np.linalg.solve(eliminated, kept)
+    return P
+
+
+def internal_velocity_map(N: int) -> NDArray[np.float64]:
+    """Well-conditioned velocity basis: a_v,0..N = G_v x_g for the internal state x_g.
+
+    Velocity trial functions are Shen's clamped combinations
+    psi_m = T_m - 2(m+2)/(m+3) T_{m+2} + (m+1)/(m+3) T_{m+4}  (psi = Dpsi = 0 at y = +-1),
+    m = 0..N-4, plus the cubics (2 +- 3y -+ y^3)/4 carrying the wall velocities v_u, v_l.  The
+    paper's basis (highest coefficients eliminated) makes every trial function carry O(1)
+    multiples of T_N-3..T_N, whose fourth derivatives ~N^8 cancel in smooth fields and cost
+    ~5 digits at N = 150; these functions do not.
+    """
+    layout = StateLayout(N)
+    G = np.zeros((N + 1, layout.size))
+    m = np.arange(N - 3)
+    G[m, m] = 1.0
+    G[m + 2, m] = -2.0 * (m + 2) / (m + 3)
+    G[m + 4, m] = (m + 1) / (m + 3)
+    upper, lower = layout.wall.start, layout.wall.start + 1
+    G[[0, 1, 3], upper] = [0.5, 9.0 / 16.0, -1.0 / 16.0]
+    G[[0, 1, 3], lower] = [0.5, -9.0 / 16.0, 1.0 / 16.0]
+    return G
+
+
+def internal_vorticity_map(N: int) -> NDArray[np.float64]:
+    """Well-conditioned vorticity basis: Dirichlet combinations T_m - T_{m+2}, m = 0..N-2."""
+    layout = StateLayout(N)
+    G = np.zeros((N + 1, layout.size))
+    m = np.arange(N - 1)
+    G[m, layout.vorticity.start + m] = 1.0
+    G[m + 2, layout.vorticity.start + m] = -1.0
+    return G
+
+
+@dataclass(frozen=True)
+class PlantModel:
+    """Complex state-space model dx/dt = A x + B u, y = C x (eq. 5) in the paper's states.
+
+    The same system in the internal well-conditioned basis is kept as ``A_internal`` etc.,
+    related by x = to_paper @ x_internal; use it for numerics whose result does not depend
+    on the basis (bounds, eigenvalues, simulations).
+    """
+
+    params: FlowParameters
+    A: NDArray[np.complex128]
+    B: NDArray[np.complex128]
+    C: NDArray[np.complex128]
+    A_internal: NDArray[np.complex128]
+    B_internal: NDArray[np.complex128]
+    C_internal: NDArray[np.complex128]
+    to_paper: NDArray[np.float64]
+    orr_sommerfeld_points: NDArray[np.float64]
+    squire_points: NDArray[np.float64]
+    outputs: str
+
+    @property
+    def layout(self) -> StateLayout:
+        return StateLayout(self.params.N)
+
+    @cached_property
+    def velocity_map(self) -> NDArray[np.float64]:
+        """P_v: Chebyshev coefficients a_v,0..N of v from a paper state (eq. 5A)."""
+        return velocity_coefficient_map(self.params.N)
+
+    @cached_property
+    def vorticity_map(self) -> NDArray[np.float64]:
+        """P_eta: Chebyshev coefficients a_eta,0..N of eta from a paper state (eq. 5A)."""
+        return vorticity_coefficient_map(self.params.N)
+
+    @cached_property
+    def from_paper(self) -> NDArray[np.float64]:
+        """Inverse of ``to_paper``: x_internal = from_paper @ x."""
+        return np.linalg.solve(self.to_paper, np.eye(self.layout.size))
+
+    @cached_property
+    def A_velocity(self) -> NDArray[np.complex128]:
+        """System matrix of the control-by-velocity form with the wall velocities held at zero.
+
+        Free of the two integrator modes; used for the open-loop worst case (section 5.1).
+        """
+        sl = self.layout.interior
+        return self.A[sl, sl]
+
+    @cached_property
+    def A_velocity_internal(self) -> NDArray[np.complex128]:
+        sl = self.layout.interior
+        return self.A_internal[sl, sl]
+
+    def profiles(self, x: NDArray, y: NDArray, max_order: int = 1) -> dict[str, NDArray]:
+        """Fourier-coefficient profiles of a paper state (or columns of states) at points ``y``.
+
+        Returns ``v``, ``dv`` (dv/dy), ``eta`` and the streamwise/spanwise velocities ``u``,
+        ``w`` from continuity and the vorticity definition; higher derivatives of v as
+        ``d2v``, ... when ``max_order`` > 1.
+        """
+        alpha, beta, k2 = self.params.alpha, self.params.beta, self.params.k2
+        values = derivative_values(y, self.params.N, max(max_order, 1))
+        v_coeff = self.velocity_map @ x
+        eta_coeff = self.vorticity_map @ x
+        out = {"v": values[0] @ v_coeff, "dv": values[1] @ v_coeff, "eta": values[0] @ eta_coeff}
+        for p in range(2, max_order + 1):
+            out[f"d{p}v"] = values[p] @ v_coeff
+        out["u"] = 1j * (alpha * out["dv"] - beta * out["eta"]) / k2
+        out["w"] = 1j * (beta * out["dv"] + alpha * out["eta"]) / k2
+        return out
+
+    @cached_property
+    def collocation_points(self) -> dict[str, NDArray[np.float64]]:
+        """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N)."""
+        N = self.params.N
+        y = gauss_lobatto_points(N)
+        return {"v": np.concatenate([y[:1], y[2 : N - 1], y[N:]]), "eta": y[1:N]}
+
+    @cached_property
+    def collocation_transform(self) -> NDArray[np.float64]:
+        """T_cp of eq. 14A: x -> [v(y_0), v(y_2..y_N-2), v(y_N), eta(y_1..y_N-1)].
+
+        Real-valued (the bases are real) and invertible; excludes the next-to-wall velocities
+        and the wall vorticities.
+        """
+        N, points = self.params.N, self.collocation_points
+        v_rows = derivative_values(points["v"], N, 0)[0] @ self.velocity_map
+        eta_rows = derivative_values(points["eta"], N, 0)[0] @ self.vorticity_map
+        return np.vstack([v_rows, eta_rows])
+
+
+def _assemble(
+    params: FlowParameters, G_v: NDArray, G_eta: NDArray
+) -> tuple[NDArray, NDArray, dict[str, NDArray], NDArray, NDArray]:
+    """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x."""
+    N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
+    layout = StateLayout(N)
+
+    y_os = gauss_lobatto_points(N - 2)[1:-1]
+    T = derivative_values(y_os, N, 4)
+    U, d2U = (1.0 - y_os**2)[:, None], -2.0
+    laplacian = T[2] - k2 * T[0]
+    biharmonic = T[4] - 2.0 * k2 * T[2] + k2**2 * T[0]
+    os_mass = laplacian @ G_v
+    os_rhs = (-1j * alpha * U * laplacian + 1j * alpha * d2U * T[0] + biharmonic / R) @ G_v
+    os_mass_lu = sla.lu_factor(os_mass[:, layout.velocity])
+
+    y_sq = gauss_lobatto_points(N)[1:-1]
+    S = derivative_values(y_sq, N, 2)
+    U_sq, dU_sq = (1.0 - y_sq**2)[:, None], (-2.0 * y_sq)[:, None]
+    sq_mass = (S[0] @ G_eta)[:, layout.vorticity]
+    sq_rhs = (-1j * alpha * U_sq * S[0] + (S[2] - k2 * S[0]) / R) @ G_eta
+    sq_rhs = sq_rhs - 1j * beta * dU_sq * (S[0] @ G_v)
+
+    n = layout.size
+    A = np.zeros((n, n), dtype=complex)
+    A[layout.velocity] = sla.lu_solve(os_mass_lu, os_rhs)
+    A[layout.vorticity] = np.linalg.solve(sq_mass, sq_rhs)
+    B = np.zeros((n, 2), dtype=complex)
+    B[layout.velocity] = -sla.lu_solve(os_mass_lu, os_mass[:, layout.wall])
+    B[layout.wall] = np.eye(2)
+
+    wall = wall_derivative_values(N, 2)
+    d2v_wall, deta_wall = wall[2] @ G_v, wall[1] @ G_eta
+    shear = {
+        "streamwise": 1j * (alpha * d2v_wall - beta * deta_wall) / k2,
+        "spanwise": 1j * (beta * d2v_wall + alpha * deta_wall) / k2,
+    }
+    return A, B, shear, y_os, y_sq
+
+
+def build_model(params: FlowParameters, outputs: str = "streamwise") -> PlantModel:
+    """Assemble the complex plant model of eq. 5 for any alpha, beta, R and N >= 8.
+
+    Assembled in the internal well-conditioned basis, then transformed exactly to the
+    paper's states by the banded, block-triangular map x = to_paper @ x_internal (the paper's
+    a_v,0..N-4 and a_eta,0..N-2 are the leading Chebyshev coefficients).
+    """
+    if outputs not in OUTPUT_CHOICES:
+        raise ValueError(f"outputs must be one of {OUTPUT_CHOICES}, got {outputs!r}")
+    N, layout = params.N, StateLayout(params.N)
+    G_v, G_eta = internal_velocity_map(N), internal_vorticity_map(N)
+    A_g, B_g, shear, y_os, y_sq = _assemble(params, G_v, G_eta)
+    if outputs == "both":
+        C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
+    else:
+        C_g = shear[outputs]
+    to_paper = np.vstack([G_v[: N - 3], G_eta[: N - 1], np.eye(layout.size)[layout.wall]])
+    from_paper = np.linalg.solve(to_paper, np.eye(layout.size))
+    return PlantModel(
+        params=params,
+        A=to_paper @ A_g @ from_paper,
+        B=to_paper @ B_g,
+        C=(C_g @ from_paper).astype(complex),
+        A_internal=A_g,
+        B_internal=B_g,
+        C_internal=C_g.astype(complex),
+        to_paper=to_paper,
+        orr_sommerfeld_points=y_os,
+        squire_points=y_sq,
+        outputs=outputs,
+    )
+
+
+def real_form(M: NDArray) -> NDArray[np.float64]:
+    """Real representation [[Re M, -Im M], [Im M, Re M]] of a complex linear map (section 3).
+
+    Real states/inputs/outputs are ordered [Re(all) ; Im(all)].  For a vector use
+    :func:`real_vector`; x^H Q x = X^T real_form(Q) X for Hermitian Q.
+    """
+    M = np.asarray(M)
+    if M.ndim == 1:
+        return real_vector(M)
+    return np.block([[M.real, -M.imag], [M.imag, M.real]])
+
+
+def real_vector(x: NDArray) -> NDArray[np.float64]:
+    """Stack [Re x; Im x] along the first axis."""
+    x = np.asarray(x)
+    return np.concatenate([x.real, x.imag], axis=0)
+
+
+def complex_vector(X: NDArray) -> NDArray[np.complex128]:
+    """Inverse of :func:`real_vector`."""
+    X = np.asarray(X)
+    half = X.shape[0] // 2
+    return X[:half] + 1j * X[half:]

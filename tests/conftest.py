@@ -1,0 +1,28 @@
+"""Shared fixtures: the paper's published numbers and cached models of the test case."""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import pytest
+import yaml
+
+from poiseuille_control.model import FlowParameters, PlantModel, build_model
+
+REPO = Path(__file__).resolve().parents[1]
+PUBLISHED = REPO.parent / "shared" / "paper" / "published.yaml"
+
+
+@pytest.fixture(scope="session")
+def published() -> dict:
+    """../shared/paper/published.yaml (beside the checkout, as in CI)."""
+    if not PUBLISHED.exists():
+        raise FileNotFoundError(f"published numbers not found at {PUBLISHED}")
+    return yaml.safe_load(PUBLISHED.read_text())
+
+
+@cache
+def paper_model(N: int, outputs: str = "streamwise") -> PlantModel:
+    """The paper's test case alpha = 0, beta = 2.044, R = 5000 at discretisation N."""
+    return build_model(FlowParameters(0.0, 2.044, 5000.0, N), outputs=outputs)

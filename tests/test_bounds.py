@@ -1,0 +1,141 @@
+"""Transient energy bounds (section 5.1, eq. 20-27) on matrices with known answers."""
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from poiseuille_control.bounds import (
+    UnstableSystemError,
+    diachronic_bound,
+    open_loop_bound,
+    transient_bound,
+)
+from poiseuille_control.energy import reference_energy, state_energy
+
+from .conftest import paper_model
+
+
+def brute_force(A, Q, times):
+    """sigma_max^2 of Q^1/2 expm(A t) Q^-1/2 (eq. 27) on a dense grid."""
+    L = sla.cholesky(Q, lower=False)
+    Li = np.linalg.inv(L)
+    return np.array([np.linalg.norm(L @ sla.expm(A * t) @ Li, 2) ** 2 for t in times])
+
+
+def random_spd(n, rng):
+    M = rng.standard_normal((n, n))
+    return M @ M.T + n * np.eye(n)
+
+
+def test_two_by_two_non_normal_analytic():
+    """A = [[-1, a], [0, -2]], Q = I: compare with a fine brute-force scan."""
+    a = 10.0
+    A = np.array([[-1.0, a], [0.0, -2.0]])
+    b = diachronic_bound(A)
+    times = np.linspace(0, 3, 30001)
+    eps = brute_force(A, np.eye(2), times)
+    assert b.theta == pytest.approx(eps.max(), rel=1e-8)
+    assert b.t_max == pytest.approx(times[eps.argmax()], abs=2e-4)
+    assert b.method == "eigensystem"
+
+
+def test_jordan_block_uses_well_conditioned_fallback():
+    """Defective A = [[-1, 1], [0, -1]]: epsilon = e^{-2t} (t/2 + sqrt(1 + t^2/4))^2."""
+    b = diachronic_bound(np.array([[-1.0, 1.0], [0.0, -1.0]]))
+    t = np.linspace(0, 5, 200001)
+    exact = np.exp(-2 * t) * (t / 2 + np.sqrt(1 + t**2 / 4)) ** 2
+    assert b.method == "expm"
+    assert b.theta == pytest.approx(exact.max(), rel=1e-9)
+    assert b.t_max == pytest.approx(t[exact.argmax()], abs=1e-4)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_random_stable_matrices_with_many_local_maxima(seed):
+    """Oscillatory non-normal systems and non-identity Q: the global maximum is found."""
+    rng = np.random.default_rng(seed)
+    n = 6
+    T = rng.standard_normal((n, n))
+    rates = -rng.uniform(0.05, 0.5, n // 2)
+    freqs = rng.uniform(1.0, 6.0, n // 2)
+    D = np.zeros((n, n))
+    for i, (r, w) in enumerate(zip(rates, freqs, strict=True)):
+        D[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = [[r, w], [-w, r]]
+    A = T @ D @ np.linalg.inv(T)
+    Q = random_spd(n, rng)
+    b = diachronic_bound(A, Q)
+    times = np.linspace(0, 60.0, 12001)
+    eps = brute_force(A, Q, times)
+    best = times[eps.argmax()]
+    fine = np.linspace(best - 0.005, best + 0.005, 2001)
+    eps_fine = brute_force(A, Q, fine)
+    assert b.theta == pytest.approx(eps_fine.max(), rel=1e-8)
+    assert b.t_max == pytest.approx(fine[eps_fine.argmax()], abs=1e-4)
+    # the worst initial condition attains theta at t_max, with unit energy
+    x0 = b.x_worst
+    assert np.isrealobj(x0)
+    assert x0 @ Q @ x0 == pytest.approx(1.0, rel=1e-10)
+    xt = sla.expm(A * b.t_max) @ x0
+    assert xt @ Q @ xt == pytest.approx(b.theta, rel=1e-7)
+
+
+def test_epsilon_lies_within_frobenius_bounds():
+    rng = np.random.default_rng(7)
+    A = np.triu(rng.standard_normal((5, 5))) * 3 - 4 * np.eye(5)
+    b = transient_bound(A, random_spd(5, rng))
+    t = np.linspace(0, 4, 50)
+    lower, upper = b.frobenius_bounds(t)
+    eps = b.epsilon(t)
+    assert np.all(lower <= eps * (1 + 1e-12)) and np.all(eps <= upper * (1 + 1e-12))
+    assert eps[0] == pytest.approx(1.0)
+
+
+def test_normal_matrix_has_unit_bound_at_time_zero():
+    b = diachronic_bound(np.diag([-1.0, -2.0, -3.0]))
+    assert b.theta == pytest.approx(1.0) and b.t_max == 0.0
+
+
+@pytest.mark.parametrize("A", [np.diag([-1.0, 0.0]), np.array([[0.1, 1.0], [0.0, -1.0]])])
+def test_unstable_or_marginal_system_is_reported(A):
+    with pytest.raises(UnstableSystemError, match="not asymptotically stable"):
+        diachronic_bound(A)
+
+
+def test_bad_q_is_rejected():
+    with pytest.raises(ValueError, match="symmetric"):
+        diachronic_bound(-np.eye(2), np.array([[1.0, 0.5], [0.0, 1.0]]))
+    with pytest.raises(ValueError, match="positive definite"):
+        diachronic_bound(-np.eye(2), np.array([[1.0, 0.0], [0.0, -1.0]]))
+
+
+def test_open_loop_bound_of_the_paper(published):
+    """Table 1, eigensystem: theta_OL = 4896.94 at t = 379.16 (N = 100).
+
+    The converged value of this model is 4896.948 at t = 379.075; the peak is flat in t, so
+    t_max is checked to 0.2 (issue 2) and theta to 0.02.
+    """
+    ref = published["table1"]["eigensystem"]
+    b = open_loop_bound(paper_model(100))
+    assert b.theta == pytest.approx(ref["ol"], abs=0.02)
+    assert b.t_max == pytest.approx(ref["ol_time"], abs=0.2)
+    bf = published["external"]["butler_farrell_1992"]
+    assert b.theta == pytest.approx(bf["theta"], rel=1e-4)
+
+
+def test_open_loop_bound_converges_by_N_20():
+    theta = {N: open_loop_bound(paper_model(N)).theta for N in (20, 50, 100)}
+    assert theta[20] == pytest.approx(theta[100], rel=1e-3)
+    assert theta[50] == pytest.approx(theta[100], rel=1e-7)
+
+
+def test_worst_initial_condition_and_E0(published):
+    """x_worst has unit energy, grows to theta; E_0 (max v = 1e-4) is the paper's 2.26e-9.
+
+    Measured 2.244e-9 with E = (1/8) int |u|^2 dy: 0.7 % below the published value (README).
+    """
+    m = paper_model(60)
+    b = open_loop_bound(m)
+    assert state_energy(m, b.x_worst) == pytest.approx(1.0, rel=1e-10)
+    x_t = sla.expm(m.A_velocity * b.t_max) @ b.x_worst[m.layout.interior]
+    x_full = np.concatenate([x_t, [0, 0]])
+    assert state_energy(m, x_full) == pytest.approx(b.theta, rel=1e-6)
+    assert reference_energy(m, b.x_worst) == pytest.approx(published["text"]["E0"], rel=0.01)

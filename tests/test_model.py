@@ -1,0 +1,209 @@
+"""The plant model of section 3: boundary conditions, equations, spectra (analytic and classic)."""
+
+import numpy as np
+import pytest
+from numpy.polynomial import chebyshev as C
+from scipy.optimize import brentq
+
+from poiseuille_control.model import (
+    FlowParameters,
+    build_model,
+    complex_vector,
+    real_form,
+    real_vector,
+)
+
+from .conftest import paper_model
+
+RNG = np.random.default_rng(2007)
+
+
+def random_state(model):
+    n = model.layout.size
+    return RNG.standard_normal(n) + 1j * RNG.standard_normal(n)
+
+
+def os_roots(k: float, count: int) -> np.ndarray:
+    """mu of the alpha = 0 Orr-Sommerfeld modes, lambda = -(k^2 + mu^2)/R (clamped walls)."""
+    even = lambda m: m * np.sin(m) + k * np.tanh(k) * np.cos(m)  # noqa: E731
+    odd = lambda m: m * np.cos(m) - k / np.tanh(k) * np.sin(m)  # noqa: E731
+    grid = np.linspace(1e-3, 4 * count, 40000)
+    roots = []
+    for f in (even, odd):
+        values = f(grid)
+        for i in np.flatnonzero(np.sign(values[:-1]) != np.sign(values[1:])):
+            roots.append(brentq(f, grid[i], grid[i + 1], xtol=1e-15))
+    return np.sort(roots)[:count]
+
+
+def closest(values: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    return np.array([values[np.argmin(np.abs(values - t))] for t in targets])
+
+
+def test_state_layout_and_shapes():
+    m = paper_model(30)
+    assert m.A.shape == (58, 58) and m.B.shape == (58, 2) and m.C.shape == (2, 58)
+    assert m.A_velocity.shape == (56, 56)
+    assert build_model(FlowParameters(0, 2, 100, 12), outputs="both").C.shape == (4, 22)
+
+
+def test_every_state_satisfies_the_boundary_conditions():
+    m = paper_model(40)
+    x = random_state(m)
+    walls = m.profiles(x, np.array([1.0, -1.0]))
+    np.testing.assert_allclose(walls["v"], x[m.layout.wall], atol=1e-12)
+    np.testing.assert_allclose(walls["dv"], 0, atol=1e-10)
+    np.testing.assert_allclose(walls["eta"], 0, atol=1e-12)
+    np.testing.assert_allclose(walls["u"], 0, atol=1e-10)
+    np.testing.assert_allclose(walls["w"], 0, atol=1e-10)
+
+
+@pytest.mark.parametrize("alpha,beta,R", [(0.0, 2.044, 5000.0), (1.0, 0.7, 800.0)])
+def test_orr_sommerfeld_and_squire_equations_hold_at_collocation_points(alpha, beta, R):
+    """dx/dt = A x + B u reproduces eq. 3 in v-eta form at the collocation points."""
+    m = build_model(FlowParameters(alpha, beta, R, 24))
+    x, u = random_state(m), RNG.standard_normal(2) + 1j * RNG.standard_normal(2)
+    xdot = m.A @ x + m.B @ u
+    k2 = alpha**2 + beta**2
+    y = m.orr_sommerfeld_points
+    f, fdot = m.profiles(x, y, 4), m.profiles(xdot, y, 4)
+    lhs = fdot["d2v"] - k2 * fdot["v"]
+    lap = f["d2v"] - k2 * f["v"]
+    rhs = -1j * alpha * (1 - y**2) * lap - 2j * alpha * f["v"]
+    rhs += (f["d4v"] - 2 * k2 * f["d2v"] + k2**2 * f["v"]) / R
+    np.testing.assert_allclose(lhs, rhs, rtol=1e-9, atol=1e-9 * np.abs(rhs).max())
+    np.testing.assert_allclose(xdot[m.layout.wall], u, atol=1e-14)
+
+    y = m.squire_points
+    f, fdot = m.profiles(x, y, 2), m.profiles(xdot, y, 2)
+    eta_coeff = m.vorticity_map @ x
+    d2eta = C.chebval(y, C.chebder(eta_coeff, 2))
+    rhs = -1j * alpha * (1 - y**2) * f["eta"] + (d2eta - k2 * f["eta"]) / R
+    rhs += -1j * beta * (-2 * y) * f["v"]
+    np.testing.assert_allclose(fdot["eta"], rhs, rtol=1e-9, atol=1e-9 * np.abs(rhs).max())
+
+
+def test_outputs_are_wall_shear_of_the_beta_mode():
+    alpha, beta = 0.5, 2.0
+    m = build_model(FlowParameters(alpha, beta, 1000.0, 20), outputs="both")
+    x = random_state(m)
+    v_c, eta_c = m.velocity_map @ x, m.vorticity_map @ x
+    walls = np.array([1.0, -1.0])
+    d2v = C.chebval(walls, C.chebder(v_c, 2))
+    deta = C.chebval(walls, C.chebder(eta_c, 1))
+    k2 = alpha**2 + beta**2
+    du = 1j * (alpha * d2v - beta * deta) / k2
+    dw = 1j * (beta * d2v + alpha * deta) / k2
+    np.testing.assert_allclose(m.C @ x, np.concatenate([du, dw]), rtol=1e-10)
+
+
+@pytest.mark.parametrize("N", [30, 60, 100])
+def test_alpha_zero_spectrum_is_real_and_stable(N):
+    eig = np.linalg.eigvals(paper_model(N).A_velocity)
+    assert np.all(eig.real < 0)
+    assert np.max(np.abs(eig.imag) / np.abs(eig)) < 1e-9, "spurious complex eigenvalues"
+
+
+def test_squire_eigenvalues_exact():
+    """v does not depend on eta, so A is block triangular and the Squire block's spectrum
+    is -(k^2 + (n pi/2)^2)/R exactly; in the full spectrum too (less precisely, since
+    near-coincident OS eigenvalues couple through the lift-up term)."""
+    R, beta = 5000.0, 2.044
+    m = paper_model(60)
+    sl_v, sl_eta = m.layout.velocity, m.layout.vorticity
+    assert np.all(m.A_internal[sl_v, sl_eta] == 0)
+    n = np.arange(1, 16)
+    exact = -(beta**2 + (n * np.pi / 2) ** 2) / R
+    squire = np.linalg.eigvals(m.A[sl_eta, sl_eta]).real
+    np.testing.assert_allclose(closest(squire, exact), exact, rtol=1e-9)
+    full = np.linalg.eigvals(m.A_velocity).real
+    np.testing.assert_allclose(closest(full, exact), exact, rtol=1e-8)
+
+
+def test_orr_sommerfeld_alpha_zero_eigenvalues_exact():
+    R, beta = 5000.0, 2.044
+    m = paper_model(60)
+    sl = m.layout.velocity
+    exact = -(beta**2 + os_roots(beta, 12) ** 2) / R
+    orr_sommerfeld = np.linalg.eigvals(m.A[sl, sl]).real
+    np.testing.assert_allclose(closest(orr_sommerfeld, exact), exact, rtol=1e-9)
+
+
+def test_orszag_1971_least_stable_mode():
+    """alpha = 1, beta = 0, R = 10000: c = 0.23752649 + 0.00373967 i (Orszag 1971)."""
+    m = build_model(FlowParameters(1.0, 0.0, 10000.0, 80))
+    eig = np.linalg.eigvals(m.A_velocity)
+    least_stable = eig[np.argmax(eig.real)]
+    c = 1j * least_stable  # lambda = -i alpha c
+    assert c == pytest.approx(0.23752649 + 0.00373967j, abs=2e-8)
+
+
+def test_squire_transformation_of_three_dimensional_modes():
+    """OS modes at (alpha, beta, R) equal alpha/k times the 2-D modes at (k, 0, R alpha/k)."""
+    alpha, beta, R = 1.0, 0.75, 2000.0
+    k = np.hypot(alpha, beta)
+    m3 = build_model(FlowParameters(alpha, beta, R, 60))
+    m2 = build_model(FlowParameters(k, 0.0, R * alpha / k, 60))
+    os2 = np.linalg.eigvals(m2.A_velocity[m2.layout.velocity, m2.layout.velocity])
+    os2 = os2[np.argsort(-os2.real)][:8] * alpha / k
+    eig3 = np.linalg.eigvals(m3.A_velocity)
+    np.testing.assert_allclose(closest(eig3, os2), os2, rtol=1e-8)
+
+
+@pytest.mark.parametrize("N", [100, 150])
+def test_accurate_at_large_N(N):
+    """Round-off does not grow with N: at N = 100 and 150 the 12 slowest OS and 15 slowest
+    Squire eigenvalues are still analytic to 1e-9."""
+    R, beta = 5000.0, 2.044
+    m = paper_model(N)
+    sl_v, sl_eta = m.layout.velocity, m.layout.vorticity
+    exact_os = -(beta**2 + os_roots(beta, 12) ** 2) / R
+    exact_sq = -(beta**2 + (np.arange(1, 16) * np.pi / 2) ** 2) / R
+    os_eig = np.linalg.eigvals(m.A[sl_v, sl_v]).real
+    sq_eig = np.linalg.eigvals(m.A[sl_eta, sl_eta]).real
+    np.testing.assert_allclose(closest(os_eig, exact_os), exact_os, rtol=1e-9)
+    np.testing.assert_allclose(closest(sq_eig, exact_sq), exact_sq, rtol=1e-9)
+
+
+def test_paper_and_internal_bases_are_the_same_system():
+    m = paper_model(40)
+    np.testing.assert_allclose(m.to_paper @ m.from_paper, np.eye(m.layout.size), atol=1e-12)
+    scale = abs(m.A).max()
+    np.testing.assert_allclose(m.A @ m.to_paper, m.to_paper @ m.A_internal, atol=1e-8 * scale)
+    np.testing.assert_allclose(m.B, m.to_paper @ m.B_internal, atol=1e-12 * abs(m.B).max())
+    np.testing.assert_allclose(m.C @ m.to_paper, m.C_internal, rtol=1e-10, atol=1e-10)
+
+
+def test_collocation_transform():
+    m = paper_model(20)
+    x = random_state(m)
+    Xcp = m.collocation_transform @ x
+    pts = m.collocation_points
+    assert pts["v"][0] == 1.0 and pts["v"][-1] == -1.0 and len(pts["v"]) == 19
+    np.testing.assert_allclose(Xcp[:19], m.profiles(x, pts["v"])["v"], atol=1e-12)
+    np.testing.assert_allclose(Xcp[19:], m.profiles(x, pts["eta"])["eta"], atol=1e-12)
+    np.testing.assert_allclose(Xcp[[0, 18]], x[m.layout.wall], atol=1e-12)
+    assert np.linalg.cond(m.collocation_transform) < 1e6
+
+
+def test_real_form_preserves_dynamics():
+    m = paper_model(16)
+    x = random_state(m)
+    np.testing.assert_allclose(real_form(m.A) @ real_vector(x), real_vector(m.A @ x))
+    np.testing.assert_allclose(complex_vector(real_vector(x)), x)
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"N": 7}, "N must be >= 8"),
+        ({"N": 20.5}, "N must be an integer"),
+        ({"reynolds": -1.0}, "reynolds must be > 0"),
+        ({"alpha": 0.0, "beta": 0.0}, "cannot both be zero"),
+        ({"beta": float("nan")}, "beta must be finite"),
+    ],
+)
+def test_bad_parameters_are_named(kwargs, match):
+    args = {"alpha": 0.0, "beta": 2.0, "reynolds": 100.0, "N": 20} | kwargs
+    with pytest.raises(ValueError, match=match):
+        FlowParameters(**args)
