@@ -263,3 +263,12 @@ def open_loop_bound(model) -> FlowBound:
     """theta_OL: control by velocity with the wall velocities held at zero (section 5.1)."""
     sl = model.layout.interior
     return flow_bound(model, model.A_velocity_internal, sl)
+
+
+def closed_loop_bound(model, K_complex: NDArray) -> FlowBound:
+    """theta of the state-feedback system A - B K (eq. 8) over all states, walls included.
+
+    ``K_complex`` acts on the complex paper states (see ``Regulator.K_complex``).
+    """
+    A_cl = model.A_internal - model.B_internal @ (K_complex @ model.to_paper)
+    return flow_bound(model, A_cl, slice(0, model.layout.size))

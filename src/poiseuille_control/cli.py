@@ -1,0 +1,125 @@
+"""Command line: ``python -m poiseuille_control {bound,eigs} ...`` (issue 2, section 5).
+
+Bad arguments give one line on stderr and exit status 2 (argparse's convention).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from .model import FlowParameters, build_model
+
+
+def _finite_float(name: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{name} must be finite, got {text!r}")
+        return value
+
+    return parse
+
+
+def _positive_float(name: str):
+    def parse(text: str) -> float:
+        value = _finite_float(name)(text)
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be > 0, got {text!r}")
+        return value
+
+    return parse
+
+
+def _discretisation(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"N must be an integer, got {text!r}") from None
+    if value < 8:
+        raise argparse.ArgumentTypeError(f"N must be >= 8, got {value}")
+    return value
+
+
+def _flow_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--alpha", type=_finite_float("alpha"), required=True)
+    parser.add_argument("--beta", type=_finite_float("beta"), required=True)
+    parser.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
+    parser.add_argument("--N", type=_discretisation, required=True, help="Chebyshev degree")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+class OneLineErrorParser(argparse.ArgumentParser):
+    """Report a usage error as a single line on stderr (no usage dump), exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineErrorParser(
+        prog="poiseuille-control",
+        description="Transient energy bounds and spectra of plane Poiseuille flow models.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    bound = sub.add_parser("bound", help="diachronic transient energy bound theta and t_max")
+    _flow_arguments(bound)
+    bound.add_argument("--system", choices=("ol", "lqr"), default="ol")
+    bound.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
+    _flow_arguments(eigs)
+    return parser
+
+
+def _params(args: argparse.Namespace) -> FlowParameters:
+    return FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
+
+
+def _bound(args: argparse.Namespace) -> dict:
+    from .bounds import closed_loop_bound, open_loop_bound
+    from .synthesis import lqr
+
+    model = build_model(_params(args))
+    if args.system == "ol":
+        result = open_loop_bound(model)
+    else:
+        result = closed_loop_bound(model, lqr(model, args.r).K_complex)
+    return {"system": args.system, "theta": result.theta, "t_max": result.t_max}
+
+
+def _eigs(args: argparse.Namespace) -> dict:
+    model = build_model(_params(args))
+    eig = np.linalg.eigvals(model.A_velocity_internal)
+    eig = eig[np.argsort(-eig.real, kind="stable")]
+    return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        with threadpool_limits(1):
+            result = {"bound": _bound, "eigs": _eigs}[args.command](args)
+    except ValueError as err:  # invalid combinations the parser cannot see, unstable systems
+        parser.exit(2, f"{parser.prog}: error: {err}\n")
+    if args.json:
+        print(json.dumps(result))
+    elif args.command == "bound":
+        print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}")
+    else:
+        for re, im in result["eigenvalues"]:
+            print(f"{re: .12e} {im:+.12e}j")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,158 @@
+"""Riccati synthesis: LQR (section 4.1, eq. 6-8), LQE (section 4.2, eq. 10-16), LQG (4.3).
+
+Each algebraic Riccati equation is solved by several solvers (SciPy's Schur method and
+SLICOT's sb02od through slycot, both on the real-split system, since slycot drops imaginary
+parts) and the solution with the smallest relative residual ||ric(P)||_F / ||P||_F is kept, as
+the paper did with Matlab's care/aresolv (section 6.1).  A solution that misses the paper's
+accuracy threshold (1e-9 for LQR, 1e-7 for LQE) raises :class:`RiccatiAccuracyError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from .model import PlantModel, real_form
+
+LQR_RESIDUAL_MAX = 1e-9
+LQE_RESIDUAL_MAX = 1e-7
+SOLVERS = ("scipy", "slycot")
+
+
+class RiccatiAccuracyError(RuntimeError):
+    """No solver met the residual threshold."""
+
+
+@dataclass(frozen=True)
+class RiccatiSolution:
+    """P of A^T P + P A - P B R^-1 B^T P + Q = 0, with the residual of every solver tried."""
+
+    P: NDArray[np.float64]
+    residual: float
+    solver: str
+    residuals: dict[str, float]
+
+
+def riccati_residual(A: NDArray, B: NDArray, Q: NDArray, R: NDArray, P: NDArray) -> float:
+    """Relative residual ||A^T P + P A - P B R^-1 B^T P + Q||_F / ||P||_F (section 6.1)."""
+    PB = P @ B
+    ric = A.T @ P + P @ A - PB @ np.linalg.solve(R, PB.T) + Q
+    return float(np.linalg.norm(ric) / np.linalg.norm(P))
+
+
+def _scipy_care(A, B, Q, R):
+    """SciPy's Schur method; a complex system is solved in complex form (half the size)."""
+    P = sla.solve_continuous_are(A, B, Q, R)
+    return real_form(P) if np.iscomplexobj(P) else P
+
+
+def _slycot_care(A, B, Q, R):
+    """SLICOT sb02od on the real-split system (slycot would discard imaginary parts)."""
+    from slycot import sb02od
+
+    # Fresh Fortran-ordered copies: sb02od overwrites its array arguments in place.
+    A, B, Q, R = (
+        np.array(real_form(M) if np.iscomplexobj(M) else M, dtype=float, order="F")
+        for M in (A, B, Q, R)
+    )
+    n, m = B.shape
+    X, *_ = sb02od(n, m, A, B, Q, R, "C")
+    return X
+
+
+_SOLVER_FUNCTIONS: dict[str, Callable] = {"scipy": _scipy_care, "slycot": _slycot_care}
+
+
+def solve_care(
+    A: NDArray, B: NDArray, Q: NDArray, R: NDArray, solvers: Sequence[str] = SOLVERS
+) -> RiccatiSolution:
+    """Solve A^T P + P A - P B R^-1 B^T P + Q = 0 (eq. 7) with every solver; keep the best.
+
+    A complex (A, B, Q, R) is read as the complex-linear system whose real-split form is
+    meant; P is always returned for the real-split system, and the residual is evaluated
+    there.  A solver that fails is recorded with an infinite residual.
+    """
+    matrices = [np.asarray(M) for M in (A, B, Q, R)]
+    if any(np.iscomplexobj(M) for M in matrices):
+        matrices = [M.astype(complex) for M in matrices]
+        real = [real_form(M) for M in matrices]
+    else:
+        real = matrices
+    A, B, Q, R = matrices
+    best: tuple[float, str, NDArray] | None = None
+    residuals: dict[str, float] = {}
+    errors: dict[str, str] = {}
+    for name in solvers:
+        if name not in _SOLVER_FUNCTIONS:
+            raise ValueError(f"unknown Riccati solver {name!r}; choose from {SOLVERS}")
+        try:
+            P = _SOLVER_FUNCTIONS[name](A, B, Q, R)
+            P = 0.5 * (P + P.T)
+            res = riccati_residual(*real, P)
+        except (np.linalg.LinAlgError, ValueError, ArithmeticError) as err:
+            residuals[name], errors[name] = float("inf"), str(err)
+            continue
+        residuals[name] = res
+        if np.isfinite(res) and (best is None or res < best[0]):
+            best = (res, name, P)
+    if best is None:
+        raise RiccatiAccuracyError(f"every Riccati solver failed: {errors}")
+    return RiccatiSolution(P=best[2], residual=best[0], solver=best[1], residuals=residuals)
+
+
+def _to_paper_basis(model: PlantModel, P_internal: NDArray) -> NDArray:
+    """P in the paper's real-split states from P in the internal ones (x_int = F x)."""
+    F = real_form(model.from_paper)
+    P = F.T @ P_internal @ F
+    return 0.5 * (P + P.T)
+
+
+@dataclass(frozen=True)
+class Regulator:
+    """LQR state feedback u = -K x for the real-split paper states (eq. 8)."""
+
+    K: NDArray[np.float64]
+    P: NDArray[np.float64]
+    riccati: RiccatiSolution
+    paper_basis_residual: float
+    r: float
+
+    @property
+    def K_complex(self) -> NDArray[np.complex128]:
+        """The complex gain of the complex model: real_form(K_complex) == K."""
+        p, n = self.K.shape[0] // 2, self.K.shape[1] // 2
+        return self.K[:p, :n] + 1j * self.K[p:, :n]
+
+
+def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regulator:
+    """K = R^-1 B^T P with Q the energy matrix and R = r^2 I (section 4.1, eq. 6-7).
+
+    Solved in the model's internal well-conditioned basis (the same equation in equivalent
+    coordinates), then transformed exactly to the paper's real-split states.  The residual
+    kept is that of the solved equation, which must be < 1e-9; the residual re-evaluated
+    in the badly scaled paper basis (limited by round-off in forming it, ~1e-9 at N = 100)
+    is recorded alongside as ``paper_basis_residual``.
+    """
+    from .energy import energy_matrix
+
+    if not (isinstance(r, int | float) and np.isfinite(r) and r > 0):
+        raise ValueError(f"control weight r must be a positive number, got {r!r}")
+    Q = energy_matrix(model, "internal").astype(complex)
+    R = (r**2 * np.eye(2)).astype(complex)
+    solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers)
+    if not solution.residual < LQR_RESIDUAL_MAX:
+        raise RiccatiAccuracyError(
+            f"LQR Riccati residual {solution.residual:.3g} >= {LQR_RESIDUAL_MAX:g} "
+            f"for r = {r:g}, N = {model.params.N} (residuals: {solution.residuals})"
+        )
+    P = _to_paper_basis(model, solution.P)
+    A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)
+    from .energy import energy_matrix_real
+
+    paper_residual = riccati_residual(A_p, B_p, energy_matrix_real(model), R_r, P)
+    K = np.linalg.solve(R_r, B_p.T @ P)
+    return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)

@@ -1,0 +1,57 @@
+"""python -m poiseuille_control: JSON output and one-line errors (issue 2, section 5)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from poiseuille_control.cli import main
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "poiseuille_control", *args], capture_output=True, text=True
+    )
+
+
+def test_bound_json(capsys, published):
+    main(["bound", "--alpha", "0", "--beta", "2.044", "--reynolds", "5000", "--N", "40", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["theta"] == pytest.approx(published["table1"]["eigensystem"]["ol"], abs=0.02)
+    assert out["t_max"] == pytest.approx(379.1, abs=0.2)
+
+
+def test_lqr_bound_json(capsys, published):
+    main(["bound", "--alpha", "0", "--beta", "2.044", "--reynolds", "5000", "--N", "30",
+          "--system", "lqr", "--r", "128", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["theta"] == pytest.approx(published["table1"]["eigensystem"]["lqr"], rel=1e-3)
+
+
+def test_eigs_json_least_stable_first(capsys):
+    main(["eigs", "--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "60", "--json"])
+    eig = json.loads(capsys.readouterr().out)["eigenvalues"]
+    assert len(eig) == 2 * 60 - 4
+    assert eig[0][0] == pytest.approx(0.00373967, abs=1e-7)  # Orszag's unstable mode
+    assert all(a[0] >= b[0] for a, b in zip(eig, eig[1:], strict=False))
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--N", "7"], "N must be >= 8"),
+        (["--N", "ten"], "N must be an integer"),
+        (["--reynolds", "-5"], "reynolds must be > 0"),
+        (["--beta", "abc"], "beta must be a number"),
+        (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
+    ],
+)
+def test_bad_arguments_one_line_exit_2(args, needle):
+    base = {"--alpha": "0", "--beta": "2.044", "--reynolds": "5000", "--N": "20"}
+    for key, value in zip(args[::2], args[1::2], strict=True):
+        base[key] = value
+    result = run("bound", *[item for pair in base.items() for item in pair])
+    assert result.returncode == 2
+    assert needle in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
