@@ -1,0 +1,149 @@
+"""HDF5 artefacts of the workflow: atomic writes with provenance attributes.
+
+Every artefact records the parameters that made it plus the package version, the git
+revision of the checkout and the versions of the numerical libraries.  Files are written to a
+temporary name in the target folder and renamed into place, so an interrupted or failed job
+never leaves a half-written artefact behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import tempfile
+from collections.abc import Mapping
+from contextlib import contextmanager
+from functools import lru_cache
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+from . import __version__
+
+LIBRARIES = ("numpy", "scipy", "h5py", "control", "slycot", "matplotlib", "snakemake")
+
+
+@lru_cache(maxsize=1)
+def git_revision() -> str:
+    """HEAD of the checkout this package runs from ('unknown' outside git), '+dirty' if edited."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True, text=True, check=True, timeout=10,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True, text=True, check=True, timeout=10,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return rev + ("+dirty" if dirty else "")
+
+
+@lru_cache(maxsize=1)
+def provenance() -> dict[str, str]:
+    """Package version, git revision and library versions."""
+    info = {"package_version": __version__, "git_revision": git_revision()}
+    for lib in LIBRARIES:
+        try:
+            info[f"version_{lib}"] = metadata.version(lib)
+        except metadata.PackageNotFoundError:
+            info[f"version_{lib}"] = "not installed"
+    return info
+
+
+def _attr_value(value: Any) -> Any:
+    if value is None:
+        return "None"
+    if isinstance(value, Mapping | list | tuple) and not isinstance(value, np.ndarray):
+        return json.dumps(value, default=float)
+    return value
+
+
+@contextmanager
+def atomic_h5(path: str | os.PathLike, params: Mapping[str, Any] | None = None):
+    """Open a temporary HDF5 file beside ``path``; rename it to ``path`` only on success.
+
+    ``params`` are stored as root attributes (nested values as JSON) with the provenance.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        with h5py.File(tmp, "w") as f:
+            for key, value in {**provenance(), **dict(params or {})}.items():
+                f.attrs[key] = _attr_value(value)
+            yield f
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_h5(
+    path: str | os.PathLike,
+    datasets: Mapping[str, Any],
+    params: Mapping[str, Any] | None = None,
+) -> None:
+    """Write ``datasets`` (name -> array; '/' in a name makes groups) atomically."""
+    with atomic_h5(path, params) as f:
+        for name, data in datasets.items():
+            f.create_dataset(name, data=np.asarray(data))
+
+
+def read_h5(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """All datasets (flattened names) and root attributes of an artefact."""
+    datasets: dict[str, np.ndarray] = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(
+            lambda name, obj: datasets.__setitem__(name, obj[()])
+            if isinstance(obj, h5py.Dataset)
+            else None
+        )
+        attrs = {key: f.attrs[key] for key in f.attrs}
+    return datasets, attrs
+
+
+MODEL_ARRAYS = ("A", "B", "C", "A_internal", "B_internal", "C_internal", "to_paper")
+
+
+def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] | None = None):
+    """Model artefact: A, B, C, Q, T_cp (paper states), the internal basis and the points."""
+    from dataclasses import asdict
+
+    from .energy import energy_matrix
+
+    datasets = {name: getattr(model, name) for name in MODEL_ARRAYS}
+    datasets |= {
+        "Q": energy_matrix(model),
+        "T_cp": model.collocation_transform,
+        "orr_sommerfeld_points": model.orr_sommerfeld_points,
+        "squire_points": model.squire_points,
+        "collocation_points_v": model.collocation_points["v"],
+        "collocation_points_eta": model.collocation_points["eta"],
+    }
+    params = asdict(model.params) | {"outputs": model.outputs} | dict(extra_params or {})
+    write_h5(path, datasets, params)
+
+
+def load_model(path: str | os.PathLike):
+    """Rebuild the :class:`~poiseuille_control.model.PlantModel` stored by :func:`save_model`."""
+    from .model import FlowParameters, PlantModel
+
+    data, attrs = read_h5(path)
+    params = FlowParameters(
+        float(attrs["alpha"]), float(attrs["beta"]), float(attrs["reynolds"]), int(attrs["N"])
+    )
+    return PlantModel(
+        params=params,
+        **{name: data[name] for name in MODEL_ARRAYS},
+        orr_sommerfeld_points=data["orr_sommerfeld_points"],
+        squire_points=data["squire_points"],
+        outputs=str(attrs["outputs"]),
+    )
