@@ -156,3 +156,79 @@ def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regula
     paper_residual = riccati_residual(A_p, B_p, energy_matrix_real(model), R_r, P)
     K = np.linalg.solve(R_r, B_p.T @ P)
     return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)
+
+
+PROCESS_NOISE_CHOICES = ("tuned", "tuned-outer", "uniform")
+WALL_VELOCITY_VARIANCE = 1e-3
+
+
+def process_noise(model: PlantModel, kind: str = "tuned") -> NDArray[np.float64]:
+    """W of section 4.2 in the collocation coordinates X_cp of eq. 14A.
+
+    - "uniform": W = I (Bewley & Liu).
+    - "tuned": variances (1 - y_k^2)^2 on the diagonal (the k1 = k2 entries of eq. 16),
+      covariances zero; the wall velocities get variance 1e-3.
+    - "tuned-outer": eq. 16 read literally, [(1 - y_k1^2)(1 - y_k2^2)] per block (rank one),
+      plus 1e-3 on the wall-velocity diagonal.
+    """
+    points = model.collocation_points
+    if kind == "uniform":
+        return np.eye(model.layout.size)
+    if kind not in PROCESS_NOISE_CHOICES:
+        raise ValueError(f"process noise must be one of {PROCESS_NOISE_CHOICES}, got {kind!r}")
+    g_v, g_eta = 1.0 - points["v"] ** 2, 1.0 - points["eta"] ** 2
+    if kind == "tuned":
+        W = np.diag(np.concatenate([g_v, g_eta]) ** 2)
+    else:
+        W = sla.block_diag(np.outer(g_v, g_v), np.outer(g_eta, g_eta))
+    n_v = len(g_v)
+    W[0, 0] += WALL_VELOCITY_VARIANCE
+    W[n_v - 1, n_v - 1] += WALL_VELOCITY_VARIANCE
+    return W
+
+
+@dataclass(frozen=True)
+class Estimator:
+    """LQE gain L of eq. 12 for the complex paper states: L = T_cp^-1 L_cp (section 4.2)."""
+
+    L_complex: NDArray[np.complex128]
+    riccati: RiccatiSolution
+    s: float
+    process_noise: str
+
+    @property
+    def L(self) -> NDArray[np.float64]:
+        """Gain for the real-split paper states and outputs."""
+        return real_form(self.L_complex)
+
+
+def lqe(
+    model: PlantModel, s: float, process_noise_kind: str = "tuned",
+    solvers: Sequence[str] = SOLVERS,
+) -> Estimator:
+    """Optimal estimator (eq. 12-16) designed in collocation coordinates (eq. 15), V = s I.
+
+    The dual Riccati equation A_cp P + P A_cp^H - P C_cp^H V^-1 C_cp P + W = 0 is solved as
+    solve_care(A_cp^H, C_cp^H, W, V); L_cp = P C_cp^H V^-1, L = T_cp^-1 L_cp.  The residual
+    must be < 1e-7 (section 6.2).
+    """
+    if not (isinstance(s, int | float) and np.isfinite(s) and s > 0):
+        raise ValueError(f"measurement noise weight s must be a positive number, got {s!r}")
+    # collocation coordinates from the internal basis: X_cp = T x_internal
+    T = model.collocation_transform @ model.to_paper
+    T_inv = np.linalg.solve(T, np.eye(len(T)))
+    A_cp = T @ model.A_internal @ T_inv
+    C_cp = model.C_internal @ T_inv
+    W = process_noise(model, process_noise_kind).astype(complex)
+    V = s * np.eye(C_cp.shape[0], dtype=complex)
+    solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers)
+    if not solution.residual < LQE_RESIDUAL_MAX:
+        raise RiccatiAccuracyError(
+            f"LQE Riccati residual {solution.residual:.3g} >= {LQE_RESIDUAL_MAX:g} "
+            f"for s = {s:g}, N = {model.params.N} (residuals: {solution.residuals})"
+        )
+    n = A_cp.shape[0]
+    P_cp = solution.P[:n, :n] + 1j * solution.P[n:, :n]  # complex Hermitian from real form
+    L_cp = P_cp @ C_cp.conj().T / s
+    L_internal = T_inv @ L_cp
+    return Estimator(model.to_paper @ L_internal, solution, s, process_noise_kind)

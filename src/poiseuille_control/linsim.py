@@ -1,0 +1,116 @@
+"""Linear simulations from the worst initial conditions (paper section 6.4, figures 8-15).
+
+The paper used Matlab's ``lsim``; here every system is autonomous once the loop is closed,
+so it is propagated exactly: x_{k+1} = expm(M dt) x_k with the transition matrix computed
+once.  This is exact for any step (the estimator gain makes M very stiff, ||LC|| ~ 1e7, which
+rules out explicit schemes), and dt only sets how finely the response is sampled (the
+paper's 0.5).  Everything runs in the model's internal basis, where the energy is ||S x||^2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from .energy import energy_factor
+from .model import PlantModel
+
+
+def propagate(M: NDArray, x0: NDArray, dt: float, n_steps: int) -> NDArray:
+    """States x(k dt), k = 0..n_steps, of dx/dt = M x (rows), by the exact transition matrix."""
+    if not dt > 0 or n_steps < 0:
+        raise ValueError(f"need dt > 0 and n_steps >= 0, got dt = {dt}, n_steps = {n_steps}")
+    Phi = sla.expm(M * dt)
+    states = np.empty((n_steps + 1, len(x0)), dtype=np.result_type(M, x0, complex))
+    states[0] = x0
+    for k in range(n_steps):
+        states[k + 1] = Phi @ states[k]
+    return states
+
+
+def _times(dt: float, t_end: float) -> tuple[NDArray, int]:
+    n_steps = int(round(t_end / dt))
+    return dt * np.arange(n_steps + 1), n_steps
+
+
+def _energy(S: NDArray, states: NDArray) -> NDArray:
+    return np.sum(np.abs(states @ S.T) ** 2, axis=1)
+
+
+def simulate_open_loop(model: PlantModel, x0: NDArray, dt: float, t_end: float) -> dict:
+    """Plant with the wall velocities held at zero (figure 8); x0 a paper state."""
+    times, n_steps = _times(dt, t_end)
+    sl = model.layout.interior
+    x0_int = (model.from_paper @ x0)[sl]
+    states = propagate(model.A_velocity_internal, x0_int, dt, n_steps)
+    S = energy_factor(model, "internal")[:, sl]
+    return {"t": times, "E": _energy(S, states)}
+
+
+def simulate_state_feedback(
+    model: PlantModel, K_complex: NDArray, x0: NDArray, dt: float, t_end: float
+) -> dict:
+    """LQR closed loop u = -K x (eq. 8, figures 9-12).
+
+    Returns the energy, the controls (rates of change of the wall velocities, figure 9), the
+    wall velocities (figure 10) and the fluid depth transpired through each wall, their time
+    integral (figure 11), all as complex Fourier coefficients [upper, lower].
+    """
+    times, n_steps = _times(dt, t_end)
+    n = model.layout.size
+    K_int = K_complex @ model.to_paper
+    wall = model.layout.wall
+    # augment with the integrals of the wall velocities: d/dt q = [v_u, v_l]
+    M = np.zeros((n + 2, n + 2), dtype=complex)
+    M[:n, :n] = model.A_internal - model.B_internal @ K_int
+    M[n:, :n][:, wall] = np.eye(2)
+    z0 = np.concatenate([model.from_paper @ x0, [0.0, 0.0]])
+    states = propagate(M, z0, dt, n_steps)
+    x = states[:, :n]
+    return {
+        "t": times,
+        "E": _energy(energy_factor(model, "internal"), x),
+        "control": -x @ K_int.T,
+        "wall_velocity": x[:, wall],
+        "transpired": states[:, n:],
+    }
+
+
+def simulate_estimator(
+    model: PlantModel,
+    L_complex: NDArray,
+    x0: NDArray,
+    dt: float,
+    t_end: float,
+    K_complex: NDArray | None = None,
+) -> dict:
+    """Plant and LQE estimator from zero initial estimates (section 5.1, figures 13-15).
+
+    Open loop (K None; the plant's wall velocities stay zero) or LQG (eq. 17, u = -K x_hat).
+    Returns the plant energy E, the estimated energy E_est (eq. 28) and the error energy
+    E_error (eq. 29).
+    """
+    times, n_steps = _times(dt, t_end)
+    n = model.layout.size
+    A, B = model.A_internal, model.B_internal
+    L_int = model.from_paper @ L_complex
+    LC = L_int @ model.C_internal
+    BK = np.zeros((n, n)) if K_complex is None else B @ (K_complex @ model.to_paper)
+    M = np.block([[A, -BK], [LC, A - BK - LC]])
+    z0 = np.concatenate([model.from_paper @ x0, np.zeros(n)])
+    states = propagate(M, z0, dt, n_steps)
+    S = energy_factor(model, "internal")
+    x, x_hat = states[:, :n], states[:, n:]
+    return {
+        "t": times,
+        "E": _energy(S, x),
+        "E_est": _energy(S, x_hat),
+        "E_error": _energy(S, x - x_hat),
+    }
+
+
+def peak(times: NDArray, values: NDArray) -> tuple[float, float]:
+    """Largest sampled value and its time (theta 'by linear simulation', Table 1-2)."""
+    i = int(np.argmax(values))
+    return float(values[i]), float(times[i])
