@@ -1,0 +1,19 @@
+# McKernan, Whidborne & Papadakis (2007): the whole paper as one DAG. Wiring only:
+# rules live in workflow/rules/, numerics in src/poiseuille_control/.
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/model.smk"
+include: "workflow/rules/synthesis.smk"
+include: "workflow/rules/bounds.smk"
+include: "workflow/rules/modes.smk"
+include: "workflow/rules/linsim.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/tables.smk"
+
+
+rule all:
+    input:
+        all_targets(),
+    default_target: True

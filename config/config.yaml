@@ -1,0 +1,37 @@
+# The paper: McKernan, Whidborne & Papadakis (2007). Times in h / U_cl.
+case:
+  alpha: 0.0
+  beta: 2.044
+  reynolds: 5000.0
+outputs: streamwise          # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
+threads: 1                   # BLAS threads per job (multi-threaded OpenBLAS is slower here)
+published: ../shared/paper/published.yaml
+
+N:
+  production: 100            # section 6.6
+  open_loop_linear: [10, 20, 30, 40, 50]   # figure 8
+  lqr_linear: [30, 50, 100]                # figure 12
+  lqe_linear: [30, 50, 70, 100]            # figure 14
+
+energy:
+  v_max: 1.0e-4              # E_0: worst open-loop perturbation scaled to max v = 1e-4
+
+lqr:
+  r: 128.0                   # section 6.1
+  r_sweep: [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384]
+  N_sweep: [10, 20, 30, 50, 100]           # figure 1
+
+lqe:
+  s: 0.015625                # 2^-6, section 6.2
+  process_noise: tuned-outer # eq. 16 read literally (see docs/lqe_readings.md)
+  compare_with: uniform      # figure 13
+
+lqg:
+  initial_condition: lqr     # X_worst of A - BK (lqr) or of the open loop (open_loop)
+
+linsim:
+  dt: 0.5
+  t_end: 1000.0
+
+modes:
+  n_modes: 25

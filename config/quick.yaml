@@ -1,0 +1,37 @@
+# Small N and short times: the whole DAG in the test suite.
+case:
+  alpha: 0.0
+  beta: 2.044
+  reynolds: 5000.0
+outputs: streamwise
+threads: 1
+published: ../shared/paper/published.yaml
+
+N:
+  production: 24
+  open_loop_linear: [12, 24]
+  lqr_linear: [16, 24]
+  lqe_linear: [16, 24]
+
+energy:
+  v_max: 1.0e-4
+
+lqr:
+  r: 128.0
+  r_sweep: [8, 128, 2048]
+  N_sweep: [12, 24]
+
+lqe:
+  s: 0.015625
+  process_noise: tuned-outer
+  compare_with: uniform
+
+lqg:
+  initial_condition: lqr
+
+linsim:
+  dt: 0.5
+  t_end: 600.0
+
+modes:
+  n_modes: 10

@@ -1,0 +1,88 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: poiseuille-control workflow configuration
+type: object
+additionalProperties: false
+definitions:
+  N:
+    type: integer
+    minimum: 8
+  N_list:
+    type: array
+    items: {$ref: "#/definitions/N"}
+    minItems: 1
+    uniqueItems: true
+  positive:
+    type: number
+    exclusiveMinimum: 0
+required: [case, outputs, threads, published, N, energy, lqr, lqe, lqg, linsim, modes]
+properties:
+  case:
+    type: object
+    additionalProperties: false
+    required: [alpha, beta, reynolds]
+    properties:
+      alpha: {type: number}
+      beta: {type: number}
+      reynolds: {$ref: "#/definitions/positive"}
+  outputs:
+    enum: [streamwise, spanwise, both]
+  threads:
+    type: integer
+    minimum: 1
+  published:
+    type: string
+  N:
+    type: object
+    additionalProperties: false
+    required: [production, open_loop_linear, lqr_linear, lqe_linear]
+    properties:
+      production: {$ref: "#/definitions/N"}
+      open_loop_linear: {$ref: "#/definitions/N_list"}
+      lqr_linear: {$ref: "#/definitions/N_list"}
+      lqe_linear: {$ref: "#/definitions/N_list"}
+  energy:
+    type: object
+    additionalProperties: false
+    required: [v_max]
+    properties:
+      v_max: {$ref: "#/definitions/positive"}
+  lqr:
+    type: object
+    additionalProperties: false
+    required: [r, r_sweep, N_sweep]
+    properties:
+      r: {$ref: "#/definitions/positive"}
+      r_sweep:
+        type: array
+        items: {$ref: "#/definitions/positive"}
+        minItems: 1
+      N_sweep: {$ref: "#/definitions/N_list"}
+  lqe:
+    type: object
+    additionalProperties: false
+    required: [s, process_noise, compare_with]
+    properties:
+      s: {$ref: "#/definitions/positive"}
+      process_noise: {enum: [tuned, tuned-outer, uniform]}
+      compare_with: {enum: [tuned, tuned-outer, uniform]}
+  lqg:
+    type: object
+    additionalProperties: false
+    required: [initial_condition]
+    properties:
+      initial_condition: {enum: [lqr, open_loop]}
+  linsim:
+    type: object
+    additionalProperties: false
+    required: [dt, t_end]
+    properties:
+      dt: {$ref: "#/definitions/positive"}
+      t_end: {$ref: "#/definitions/positive"}
+  modes:
+    type: object
+    additionalProperties: false
+    required: [n_modes]
+    properties:
+      n_modes: {type: integer, minimum: 2}
+  cfd:
+    type: object

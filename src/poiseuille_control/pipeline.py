@@ -1,0 +1,212 @@
+"""Workflow stages: each reads artefacts, calls the numerical modules, writes one artefact.
+
+The Snakemake scripts in ``workflow/scripts`` call exactly one of these functions.  Every
+function is usable on its own (and tested) without Snakemake.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .artefacts import load_model, read_h5, save_model, write_h5
+from .bounds import FlowBound, closed_loop_bound, open_loop_bound
+from .energy import reference_energy
+from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
+from .model import FlowParameters, build_model
+from .synthesis import lqe, lqr
+
+EPSILON_SAMPLES = 300
+
+
+def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
+    """theta, t_max, x_worst and epsilon(t) with its Frobenius bounds on [0, 3 t_max]."""
+    horizon = max(3.0 * bound.t_max, 10.0)
+    t = np.linspace(0.0, horizon, n_samples)
+    lower, upper = bound.transient.frobenius_bounds(t)
+    return {
+        "theta": bound.theta,
+        "t_max": bound.t_max,
+        "x_worst": bound.x_worst,
+        "t": t,
+        "epsilon": bound.transient.epsilon(t),
+        "frobenius_lower": lower,
+        "frobenius_upper": upper,
+        "eigenvalues": bound.transient.eigenvalues,
+    }
+
+
+def model_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
+                outputs: str = "streamwise") -> None:
+    """Model build (section 3): A, B, C, Q, T_cp of one discretisation."""
+    save_model(output, build_model(FlowParameters(alpha, beta, reynolds, int(N)), outputs))
+
+
+def open_loop_bound_stage(model_path: str, output: str, v_max: float = 1e-4) -> None:
+    """theta_OL, t_max, X_worst (section 6.3, Table 1) and E_0 (max v = v_max)."""
+    model = load_model(model_path)
+    bound = open_loop_bound(model)
+    data = _bound_datasets(bound) | {"E0": reference_energy(model, bound.x_worst, v_max)}
+    write_h5(output, data, {"system": "open-loop", "N": model.params.N, "v_max": v_max})
+
+
+def lqr_stage(model_path: str, output: str, r: float) -> None:
+    """LQR gain for weight r (section 4.1) with its Riccati residuals."""
+    model = load_model(model_path)
+    reg = lqr(model, float(r))
+    write_h5(
+        output,
+        {"K": reg.K, "K_complex": reg.K_complex, "P": reg.P, "residual": reg.riccati.residual,
+         "paper_basis_residual": reg.paper_basis_residual},
+        {"r": float(r), "N": model.params.N, "solver": reg.riccati.solver,
+         "residuals": json.dumps(reg.riccati.residuals)},
+    )
+
+
+def lqr_sweep_stage(model_path: str, output: str, r_values: Sequence[float]) -> None:
+    """theta_LQR and t_max against r (figure 1) for one N."""
+    model = load_model(model_path)
+    theta, t_max, residual = [], [], []
+    for r in r_values:
+        reg = lqr(model, float(r))
+        bound = closed_loop_bound(model, reg.K_complex)
+        theta.append(bound.theta)
+        t_max.append(bound.t_max)
+        residual.append(reg.riccati.residual)
+    write_h5(
+        output,
+        {"r": np.asarray(r_values, float), "theta": theta, "t_max": t_max, "residual": residual},
+        {"N": model.params.N},
+    )
+
+
+def closed_loop_bound_stage(model_path: str, lqr_path: str, output: str) -> None:
+    """theta_LQR, t_max and the closed-loop X_worst (eq. 26 for A - BK)."""
+    model = load_model(model_path)
+    gain, attrs = read_h5(lqr_path)
+    bound = closed_loop_bound(model, gain["K_complex"])
+    write_h5(output, _bound_datasets(bound), {"system": "lqr", "N": model.params.N,
+                                              "r": float(attrs["r"])})
+
+
+def lqe_stage(model_path: str, output: str, s: float, process_noise: str) -> None:
+    """LQE gain (section 4.2) with residual, slowest estimator pole and theta_Error (eq. 31)."""
+    from .bounds import diachronic_bound
+    from .energy import energy_factor
+
+    model = load_model(model_path)
+    est = lqe(model, float(s), process_noise)
+    A_err = model.A_internal - (model.from_paper @ est.L_complex) @ model.C_internal
+    poles = np.linalg.eigvals(A_err)
+    error_bound = diachronic_bound(A_err, factor=energy_factor(model, "internal"))
+    write_h5(
+        output,
+        {"L_complex": est.L_complex, "residual": est.riccati.residual,
+         "slowest_pole": poles[np.argmax(poles.real)], "theta_error": error_bound.theta,
+         "t_error": error_bound.t_max},
+        {"s": float(s), "process_noise": process_noise, "N": model.params.N,
+         "solver": est.riccati.solver, "residuals": json.dumps(est.riccati.residuals)},
+    )
+
+
+def _peak_datasets(result: dict, keys: Sequence[str]) -> dict:
+    out = {}
+    for key in keys:
+        value, time = peak(result["t"], result[key])
+        out[f"peak_{key}"], out[f"peak_time_{key}"] = value, time
+    return out
+
+
+def linsim_open_loop_stage(model_path: str, bound_path: str, output: str, dt: float,
+                           t_end: float) -> None:
+    """Open-loop energy from X_worst with E(0) = 1 (figure 8, Table 1)."""
+    model = load_model(model_path)
+    x0 = read_h5(bound_path)[0]["x_worst"]
+    result = simulate_open_loop(model, x0, dt, t_end)
+    write_h5(output, result | _peak_datasets(result, ["E"]), {"N": model.params.N, "dt": dt})
+
+
+def linsim_lqr_stage(model_path: str, lqr_path: str, bound_path: str, output: str,
+                     dt: float, t_end: float) -> None:
+    """LQR energy, control, wall velocity and fluid transpired (figures 9-12, Table 1)."""
+    model = load_model(model_path)
+    K = read_h5(lqr_path)[0]["K_complex"]
+    x0 = read_h5(bound_path)[0]["x_worst"]
+    result = simulate_state_feedback(model, K, x0, dt, t_end)
+    extra = _peak_datasets(result, ["E"]) | {
+        "peak_wall_velocity": np.abs(result["wall_velocity"][:, 0]).max(),
+        "peak_transpired": np.abs(result["transpired"][:, 0]).max(),
+    }
+    write_h5(output, result | extra, {"N": model.params.N, "dt": dt})
+
+
+def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, output: str,
+                           dt: float, t_end: float, lqr_path: str | None = None) -> None:
+    """OL plant + LQE (figures 13-14), or LQG with ``lqr_path`` (figure 15, Table 2)."""
+    model = load_model(model_path)
+    L = read_h5(lqe_path)[0]["L_complex"]
+    x0 = read_h5(bound_path)[0]["x_worst"]
+    K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
+    result = simulate_estimator(model, L, x0, dt, t_end, K)
+    extra = _peak_datasets(result, ["E", "E_est", "E_error"])
+    write_h5(output, result | extra, {"N": model.params.N, "dt": dt,
+                                      "system": "lqg" if K is not None else "open-loop-lqe"})
+
+
+def ensure_parent(path: str) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+
+
+def _published(path: str) -> dict:
+    import yaml
+
+    return yaml.safe_load(Path(path).read_text())
+
+
+def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str,
+                 csv_path: str, md_path: str) -> None:
+    """Table 1 from the bound and linear-simulation artefacts."""
+    from .tables import comparison_rows, table1_values, write_table
+
+    rows = comparison_rows(_published(published)["table1"],
+                           table1_values(ol_bound, lqr_bound, ol_sim, lqr_sim))
+    write_table(rows, csv_path, md_path, "Table 1: diachronic transient energy bound θ")
+
+
+def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
+                 csv_path: str, md_path: str, estimate: str = "E_est") -> None:
+    """Table 2 from the linear-simulation artefacts."""
+    from .tables import comparison_rows, table2_values, write_table
+
+    rows = comparison_rows(_published(published)["table2"],
+                           table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate))
+    write_table(rows, csv_path, md_path, "Table 2: θ and θ_Est by linear simulation")
+
+
+def figure_stage(figure: str, output_png: str, output_pdf: str, **inputs: str) -> None:
+    """Load the named input artefacts and draw one figure (plots.FIGURES[figure])."""
+    from .plots import FIGURES
+
+    data = {}
+    for name, path in inputs.items():
+        datasets, attrs = read_h5(path)
+        data[name] = datasets | {"attrs": attrs}
+    FIGURES[figure](data, Path(output_png).with_suffix(""))
+
+
+def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
+                lqr_path: str | None = None) -> None:
+    """Modal analysis of figures 3-7: OL, or LQR with ``lqr_path``, from its X_worst."""
+    from .modes import modal_analysis
+
+    model = load_model(model_path)
+    bound_data = read_h5(bound_path)[0]
+    bound = FlowBound(float(bound_data["theta"]), float(bound_data["t_max"]),
+                      bound_data["x_worst"], transient=None)
+    K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
+    data = modal_analysis(model, K, n_modes=int(n_modes), bound=bound)
+    system = data.pop("system")
+    write_h5(output, data, {"system": system, "N": model.params.N})

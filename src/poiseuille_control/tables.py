@@ -1,0 +1,103 @@
+"""Tables 1-3: published against reproduced values, as CSV and Markdown.
+
+Every reproduced number is read from a workflow artefact; the paper column comes from
+``published.yaml``.  rel_error = (reproduced - paper) / paper.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+from .artefacts import read_h5
+
+COLUMNS = ("quantity", "paper", "reproduced", "rel_error")
+
+
+def flatten(section: Mapping, prefix: str = "") -> dict[str, float]:
+    """{'eigensystem': {'ol': 1}} -> {'eigensystem.ol': 1}."""
+    flat: dict[str, float] = {}
+    for key, value in section.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat |= flatten(value, f"{name}.")
+        else:
+            flat[name] = value
+    return flat
+
+
+def comparison_rows(published: Mapping, reproduced: Mapping[str, float]) -> list[dict]:
+    """One row per published quantity, in the paper's order; missing reproductions are NaN."""
+    rows = []
+    for quantity, paper in flatten(published).items():
+        value = float(reproduced.get(quantity, math.nan))
+        paper = float(paper)
+        rel = (value - paper) / paper if paper != 0 and math.isfinite(value) else math.nan
+        rows.append({"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel})
+    return rows
+
+
+def to_csv(rows: list[dict]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+def to_markdown(rows: list[dict], title: str) -> str:
+    lines = [f"### {title}", "", "| quantity | paper | reproduced | rel. error |",
+             "|---|---:|---:|---:|"]
+    for row in rows:
+        rel = row["rel_error"]
+        rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
+        lines.append(f"| `{row['quantity']}` | {row['paper']:.6g} | {row['reproduced']:.6g} "
+                     f"| {rel_text} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_table(rows: list[dict], csv_path: str | os.PathLike, md_path: str | os.PathLike,
+                title: str) -> None:
+    """Write both forms atomically."""
+    for path, text in ((csv_path, to_csv(rows)), (md_path, to_markdown(rows, title))):
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+
+
+def _scalar(path: str, name: str) -> float:
+    return float(read_h5(path)[0][name])
+
+
+def table1_values(ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str) -> dict[str, float]:
+    """Table 1: theta by eigensystem (eq. 26) and by linear simulation, OL and LQR."""
+    return {
+        "eigensystem.ol": _scalar(ol_bound, "theta"),
+        "eigensystem.ol_time": _scalar(ol_bound, "t_max"),
+        "eigensystem.lqr": _scalar(lqr_bound, "theta"),
+        "eigensystem.lqr_time": _scalar(lqr_bound, "t_max"),
+        "linear_simulation.ol": _scalar(ol_sim, "peak_E"),
+        "linear_simulation.ol_time": _scalar(ol_sim, "peak_time_E"),
+        "linear_simulation.lqr": _scalar(lqr_sim, "peak_E"),
+        "linear_simulation.lqr_time": _scalar(lqr_sim, "peak_time_E"),
+    }
+
+
+def table2_values(ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
+                  estimate: str = "E_est") -> dict[str, float]:
+    """Table 2: theta by linear simulation; theta_Est as the peak of ``estimate``
+    ('E_est', the estimated energy, or 'E_error', the error energy of section 5.1)."""
+    return {
+        "ol_theta": _scalar(ol_sim, "peak_E"),
+        "lqr_theta": _scalar(lqr_sim, "peak_E"),
+        "ol_lqe_theta_est": _scalar(lqe_sim, f"peak_{estimate}"),
+        "lqg_theta": _scalar(lqg_sim, "peak_E"),
+        "lqg_lqe_theta_est": _scalar(lqg_sim, f"peak_{estimate}"),
+    }

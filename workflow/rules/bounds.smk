@@ -1,0 +1,37 @@
+# Transient energy bound search (section 5.1, eq. 26 + golden section).
+
+
+rule open_loop_bound:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
+    params:
+        stage="open_loop_bound_stage",
+        v_max=config["energy"]["v_max"],
+    threads: config["threads"]
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    log:
+        f"{RESULTS}/logs/open_loop_bound_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule lqr_bound:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/bounds/lqr_N{{N}}.h5",
+    params:
+        stage="closed_loop_bound_stage",
+    threads: config["threads"]
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    log:
+        f"{RESULTS}/logs/lqr_bound_N{{N}}.log",
+    script:
+        "../scripts/stage.py"

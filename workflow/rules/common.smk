@@ -1,0 +1,50 @@
+# Configuration checks and path helpers shared by every rule.
+import sys
+from pathlib import Path
+
+import jsonschema
+import yaml
+from snakemake.utils import validate
+
+SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
+
+
+def check_config(cfg: dict) -> None:
+    """Stop before any job with one line naming the first bad key or value."""
+    schema = yaml.safe_load(SCHEMA.read_text())
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(cfg),
+        key=lambda e: [str(p) for p in e.absolute_path],
+    )
+    if errors:
+        err = errors[0]
+        where = ".".join(str(p) for p in err.absolute_path) or "<top level>"
+        print(f"config error: {where}: {err.message}", file=sys.stderr)
+        sys.exit(1)
+    validate(cfg, str(SCHEMA))
+
+
+check_config(config)
+
+RESULTS = "results"
+CASE = config["case"]
+N_PROD = config["N"]["production"]
+LQE_KIND = config["lqe"]["process_noise"]
+LQE_KINDS = sorted({LQE_KIND, config["lqe"]["compare_with"]})
+FIGURES_LINEAR = [f"fig{n:02d}" for n in range(1, 16)]
+
+
+def figure_files(names):
+    return [f"{RESULTS}/figures/{name}.{ext}" for name in names for ext in ("png", "pdf")]
+
+
+def all_targets():
+    targets = figure_files(FIGURES_LINEAR)
+    targets += [f"{RESULTS}/tables/{t}.{ext}" for t in ("table1", "table2") for ext in ("csv", "md")]
+    return targets
+
+
+def lqg_initial_condition(wildcards):
+    if config["lqg"]["initial_condition"] == "lqr":
+        return f"{RESULTS}/bounds/lqr_N{wildcards.N}.h5"
+    return f"{RESULTS}/bounds/open_loop_N{wildcards.N}.h5"

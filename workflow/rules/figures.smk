@@ -1,0 +1,42 @@
+# Figures 1-15, one rule per figure; each reads only the artefacts it shows.
+
+
+def figure_rule_inputs(name):
+    linsim = f"{RESULTS}/linsim"
+    table = {
+        "fig01": {f"N{n}": f"{RESULTS}/synthesis/lqr_sweep_N{n}.h5" for n in config["lqr"]["N_sweep"]},
+        "fig02": {"bound": f"{RESULTS}/bounds/open_loop_N{N_PROD}.h5"},
+        "fig03": {"modes": f"{RESULTS}/modes/open_loop_N{N_PROD}.h5"},
+        "fig04": {"modes": f"{RESULTS}/modes/open_loop_N{N_PROD}.h5"},
+        "fig05": {"modes": f"{RESULTS}/modes/lqr_N{N_PROD}.h5"},
+        "fig06": {"modes": f"{RESULTS}/modes/open_loop_N{N_PROD}.h5"},
+        "fig07": {"modes": f"{RESULTS}/modes/lqr_N{N_PROD}.h5"},
+        "fig08": {f"N{n}": f"{linsim}/open_loop_N{n}.h5" for n in config["N"]["open_loop_linear"]},
+        "fig09": {"lqr": f"{linsim}/lqr_N{N_PROD}.h5"},
+        "fig10": {"lqr": f"{linsim}/lqr_N{N_PROD}.h5"},
+        "fig11": {"lqr": f"{linsim}/lqr_N{N_PROD}.h5"},
+        "fig12": {f"N{n}": f"{linsim}/lqr_N{n}.h5" for n in config["N"]["lqr_linear"]},
+        "fig13": {kind: f"{linsim}/lqe_{kind}_N{N_PROD}.h5" for kind in LQE_KINDS},
+        "fig14": {f"N{n}": f"{linsim}/lqe_{LQE_KIND}_N{n}.h5" for n in config["N"]["lqe_linear"]},
+        "fig15": {"lqg": f"{linsim}/lqg_N{N_PROD}.h5"},
+    }
+    return table[name]
+
+
+for _name in FIGURES_LINEAR:
+
+    rule:
+        name:
+            _name
+        input:
+            **figure_rule_inputs(_name),
+        output:
+            output_png=f"{RESULTS}/figures/{_name}.png",
+            output_pdf=f"{RESULTS}/figures/{_name}.pdf",
+        params:
+            stage="figure_stage",
+            figure=_name,
+        log:
+            f"{RESULTS}/logs/{_name}.log",
+        script:
+            "../scripts/stage.py"

@@ -1,0 +1,75 @@
+# Linear simulations from the worst initial conditions (section 6.4).
+
+
+rule linsim_open_loop:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/linsim/open_loop_N{{N}}.h5",
+    params:
+        stage="linsim_open_loop_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    threads: config["threads"]
+    log:
+        f"{RESULTS}/logs/linsim_open_loop_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule linsim_lqr:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
+        bound_path=f"{RESULTS}/bounds/lqr_N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/linsim/lqr_N{{N}}.h5",
+    params:
+        stage="linsim_lqr_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    threads: config["threads"]
+    log:
+        f"{RESULTS}/logs/linsim_lqr_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule linsim_lqe:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        lqe_path=f"{RESULTS}/synthesis/lqe_{{noise}}_N{{N}}.h5",
+        bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/linsim/lqe_{{noise}}_N{{N}}.h5",
+    wildcard_constraints:
+        noise="tuned|tuned-outer|uniform",
+    params:
+        stage="linsim_estimator_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    threads: config["threads"]
+    log:
+        f"{RESULTS}/logs/linsim_lqe_{{noise}}_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule linsim_lqg:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        lqe_path=f"{RESULTS}/synthesis/lqe_{LQE_KIND}_N{{N}}.h5",
+        lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
+        bound_path=lqg_initial_condition,
+    output:
+        output=f"{RESULTS}/linsim/lqg_N{{N}}.h5",
+    params:
+        stage="linsim_estimator_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    threads: config["threads"]
+    log:
+        f"{RESULTS}/logs/linsim_lqg_N{{N}}.log",
+    script:
+        "../scripts/stage.py"

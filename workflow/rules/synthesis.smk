@@ -1,0 +1,58 @@
+# Riccati synthesis (section 4): LQR for the chosen weight, the r sweep of figure 1, LQE.
+
+
+rule lqr:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
+    params:
+        stage="lqr_stage",
+        r=config["lqr"]["r"],
+    threads: config["threads"]
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/lqr_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule lqr_sweep:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/synthesis/lqr_sweep_N{{N}}.h5",
+    params:
+        stage="lqr_sweep_stage",
+        r_values=config["lqr"]["r_sweep"],
+    threads: config["threads"]
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/lqr_sweep_N{{N}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule lqe:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/synthesis/lqe_{{noise}}_N{{N}}.h5",
+    wildcard_constraints:
+        noise="tuned|tuned-outer|uniform",
+    params:
+        stage="lqe_stage",
+        s=config["lqe"]["s"],
+        process_noise=lambda wc: wc.noise,
+    threads: config["threads"]
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/lqe_{{noise}}_N{{N}}.log",
+    script:
+        "../scripts/stage.py"

@@ -1,0 +1,38 @@
+# Tables 1 and 2: published (published.yaml) against reproduced (artefacts).
+
+
+rule table1:
+    input:
+        published=config["published"],
+        ol_bound=f"{RESULTS}/bounds/open_loop_N{N_PROD}.h5",
+        lqr_bound=f"{RESULTS}/bounds/lqr_N{N_PROD}.h5",
+        ol_sim=f"{RESULTS}/linsim/open_loop_N{N_PROD}.h5",
+        lqr_sim=f"{RESULTS}/linsim/lqr_N{N_PROD}.h5",
+    output:
+        csv_path=f"{RESULTS}/tables/table1.csv",
+        md_path=f"{RESULTS}/tables/table1.md",
+    params:
+        stage="table1_stage",
+    log:
+        f"{RESULTS}/logs/table1.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule table2:
+    input:
+        published=config["published"],
+        ol_sim=f"{RESULTS}/linsim/open_loop_N{N_PROD}.h5",
+        lqr_sim=f"{RESULTS}/linsim/lqr_N{N_PROD}.h5",
+        lqe_sim=f"{RESULTS}/linsim/lqe_{LQE_KIND}_N{N_PROD}.h5",
+        lqg_sim=f"{RESULTS}/linsim/lqg_N{N_PROD}.h5",
+    output:
+        csv_path=f"{RESULTS}/tables/table2.csv",
+        md_path=f"{RESULTS}/tables/table2.md",
+    params:
+        stage="table2_stage",
+        estimate=config["lqe"].get("theta_est", "E_est"),
+    log:
+        f"{RESULTS}/logs/table2.log",
+    script:
+        "../scripts/stage.py"

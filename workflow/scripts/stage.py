@@ -1,0 +1,18 @@
+"""Run one pipeline stage: named inputs, outputs and params are the stage function's arguments."""
+
+import logging
+
+from threadpoolctl import threadpool_limits
+
+from poiseuille_control import pipeline
+
+snakemake = globals()["snakemake"]  # injected by Snakemake
+logging.basicConfig(
+    filename=snakemake.log[0] if snakemake.log else None,
+    level=logging.INFO,
+    format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+)
+params = {k: v for k, v in snakemake.params.items() if k != "stage"}
+kwargs = dict(snakemake.input.items()) | dict(snakemake.output.items()) | params
+with threadpool_limits(snakemake.threads):
+    getattr(pipeline, snakemake.params.stage)(**kwargs)
