@@ -1,0 +1,193 @@
+"""Velocity perturbation fields on the MAC grid and their diagnostics.
+
+Fourier convention (project-wide): a field ``f(y, z)`` has the beta-component ``f~(y)`` with
+``f = Re(f~(y) e^{i beta z}) + other wavenumbers``, i.e. ``f~ = (2/L_z) int f e^{-i beta z} dz``.
+On the mesh this integral is the (exact, for a resolved single mode) discrete sum over the z
+positions of each variable (z-centres for u and v, z-faces for w).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .grid import Grid
+from .operators import divergence as _divergence
+from .operators import wall_rows
+from .poisson import PoissonSolver
+
+Profile = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(eq=False)
+class Fields:
+    """Perturbation velocity (u, v, w) about ``U_b = 1 - y^2`` on the staggered grid.
+
+    Attributes:
+        u: streamwise velocity at cell centres, ``(ny, nz)``.
+        v: wall-normal velocity at y-faces incl. the walls (row 0: y=-1, row ny: y=+1),
+            ``(ny + 1, nz)``.
+        w: spanwise velocity at z-faces, ``(ny, nz)``.
+    """
+
+    u: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+
+    def copy(self) -> Fields:
+        """Deep copy."""
+        return Fields(self.u.copy(), self.v.copy(), self.w.copy())
+
+    def is_finite(self) -> bool:
+        """True if every velocity value is finite."""
+        return bool(np.isfinite(self.u).all() and np.isfinite(self.v).all()
+                    and np.isfinite(self.w).all())
+
+
+def _face_weights(grid: Grid) -> np.ndarray:
+    """Quadrature widths of the v-faces: hc inside, half cells at the walls (trapezoidal)."""
+    wts = np.empty(grid.ny + 1)
+    wts[1:-1] = grid.hc
+    wts[0] = 0.5 * grid.dy[0]
+    wts[-1] = 0.5 * grid.dy[-1]
+    return wts
+
+
+def kinetic_energy(fields: Fields, grid: Grid) -> float:
+    """Perturbation kinetic energy by direct integration over the mesh, paper eq. (9).
+
+    ``E = (1/V) int int (u^2 + v^2 + w^2)/2 dy dz`` with ``V = 2 L_z`` (rho = 1): each component
+    is integrated over its own staggered control volumes (midpoint rule for u and w, trapezoidal
+    rule including the wall faces for v), which is second order.
+    """
+    su = grid.dy @ np.einsum("jk,jk->j", fields.u, fields.u)
+    sw = grid.dy @ np.einsum("jk,jk->j", fields.w, fields.w)
+    sv = _face_weights(grid) @ np.einsum("jk,jk->j", fields.v, fields.v)
+    return float(0.5 * (su + sv + sw) * grid.dz / grid.volume)
+
+
+def fourier_profiles(fields: Fields, grid: Grid) -> dict[str, np.ndarray]:
+    """Complex beta-component profiles ``u~, v~, w~`` (see the module docstring).
+
+    Returns a dict with ``u`` (at ``y_centres``), ``v`` (at ``y_faces``), ``w`` (at ``y_centres``),
+    ``y_centres`` and ``y_faces``.
+    """
+    scale = 2.0 / grid.nz
+    e_c = np.exp(-1j * grid.beta * grid.z_centres) * scale
+    e_f = np.exp(-1j * grid.beta * grid.z_faces) * scale
+    return {
+        "u": fields.u @ e_c,
+        "v": fields.v @ e_c,
+        "w": fields.w @ e_f,
+        "y_centres": grid.y_centres.copy(),
+        "y_faces": grid.y_faces.copy(),
+    }
+
+
+def profile_energy(
+    u_hat: np.ndarray, v_hat: np.ndarray, w_hat: np.ndarray, grid: Grid
+) -> float:
+    """``(1/8) int (|u~|^2 + |v~|^2 + |w~|^2) dy`` with the same quadrature as the mesh energy."""
+    su = grid.dy @ np.abs(u_hat) ** 2
+    sw = grid.dy @ np.abs(w_hat) ** 2
+    sv = _face_weights(grid) @ np.abs(v_hat) ** 2
+    return float((su + sv + sw) / 8.0)
+
+
+def mode_energy(fields: Fields, grid: Grid) -> float:
+    """Energy of the beta component alone (eq. 9 restricted to one spanwise mode).
+
+    For ``f = Re(f~ e^{i beta z})`` eq. (9) gives ``(1/8) int |f~|^2 dy``; the energy outside beta
+    (mean-flow distortion and harmonics) is ``kinetic_energy - mode_energy``.
+    """
+    p = fourier_profiles(fields, grid)
+    return profile_energy(p["u"], p["v"], p["w"], grid)
+
+
+def _wall_derivative(f0: np.ndarray, f1: np.ndarray, a: float, b: float) -> np.ndarray:
+    """d/dn at the wall of the parabola through (0, 0), (a, f0), (b, f1); n is wall distance."""
+    return (f0 * b**2 - f1 * a**2) / (a * b * (b - a))
+
+
+def wall_shear(fields: Fields, grid: Grid) -> dict[str, complex]:
+    """Complex beta-components of du/dy and dw/dy at the walls (the paper's measurements).
+
+    Second-order one-sided: the parabola through the no-slip wall value (0) and the first two
+    cell-centre values, differentiated at the wall. Keys: ``dudy_upper``, ``dudy_lower``,
+    ``dwdy_upper``, ``dwdy_lower`` (upper: y=+1, lower: y=-1; d/dy, not d/dn).
+    """
+    p = fourier_profiles(fields, grid)
+    yc = grid.y_centres
+    al, bl = yc[0] + 1.0, yc[1] + 1.0
+    au, bu = 1.0 - yc[-1], 1.0 - yc[-2]
+    out: dict[str, complex] = {}
+    for name in ("u", "w"):
+        f = p[name]
+        out[f"d{name}dy_lower"] = complex(_wall_derivative(f[0], f[1], al, bl))
+        out[f"d{name}dy_upper"] = complex(-_wall_derivative(f[-1], f[-2], au, bu))
+    return out
+
+
+def divergence(
+    fields: Fields, grid: Grid, wall_velocity: tuple[complex, complex] | None = None
+) -> np.ndarray:
+    """Discrete divergence of every pressure cell, shape ``(ny, nz)`` (continuity, eq. 4).
+
+    If ``wall_velocity = (vu, vl)`` is given, the wall rows of v are replaced by
+    ``Re(v e^{i beta z})`` first, i.e. the divergence is evaluated for that boundary data.
+    """
+    v = fields.v
+    if wall_velocity is not None:
+        v = v.copy()
+        v[0], v[-1] = wall_rows(grid, wall_velocity[0], wall_velocity[1])
+    return _divergence(v, fields.w, grid)
+
+
+def sample_profiles(
+    grid: Grid,
+    u_of_y: Profile,
+    v_of_y: Profile,
+    w_of_y: Profile,
+    vu: complex = 0.0,
+    vl: complex = 0.0,
+) -> Fields:
+    """Sample ``Re(f~(y) e^{i beta z})`` on the staggered locations (no projection).
+
+    The wall rows of v are set from ``vu`` (y=+1) and ``vl`` (y=-1), not from ``v_of_y``.
+    """
+    yc, yf = grid.y_centres, grid.y_faces
+    ec = np.exp(1j * grid.beta * grid.z_centres)
+    ef = np.exp(1j * grid.beta * grid.z_faces)
+    u = np.real(np.asarray(u_of_y(yc), dtype=complex)[:, None] * ec[None, :])
+    w = np.real(np.asarray(w_of_y(yc), dtype=complex)[:, None] * ef[None, :])
+    v = np.empty((grid.ny + 1, grid.nz))
+    v[1:-1] = np.real(np.asarray(v_of_y(yf[1:-1]), dtype=complex)[:, None] * ec[None, :])
+    v[0], v[-1] = wall_rows(grid, vu, vl)
+    return Fields(u, v, w)
+
+
+def project(fields: Fields, grid: Grid, solver: PoissonSolver | None = None) -> Fields:
+    """Discretely divergence-free copy of ``fields`` (wall rows and u unchanged)."""
+    solver = solver if solver is not None else PoissonSolver(grid)
+    v, w = solver.project(fields.v, fields.w)
+    return Fields(fields.u.copy(), v, w)
+
+
+def fields_from_profiles(
+    grid: Grid,
+    u_of_y: Profile,
+    v_of_y: Profile,
+    w_of_y: Profile,
+    vu: complex = 0.0,
+    vl: complex = 0.0,
+) -> Fields:
+    """Single-mode fields ``Re(f~(y) e^{i beta z})``, projected to be divergence-free.
+
+    Each profile argument is a callable mapping a y-array to complex values; v at the walls is
+    ``Re(vu e^{i beta z})`` (y=+1) and ``Re(vl e^{i beta z})`` (y=-1). The projection only removes
+    the O(h^2) discrete divergence of the sampled continuous field (and any inconsistency with
+    the wall velocities).
+    """
+    return project(sample_profiles(grid, u_of_y, v_of_y, w_of_y, vu, vl), grid)

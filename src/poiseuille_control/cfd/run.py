@@ -1,0 +1,254 @@
+"""Time-history driver: open- or closed-loop runs with HDF5 output, checkpoints and blow-up guard.
+
+The controller is sampled once per step: ``controller(t, fields)`` sees the state at ``t`` and
+returns the complex wall-velocity amplitudes ``(vu, vl)`` imposed at ``t + dt`` (section 5.2 of
+the paper: the controller is embedded in the CFD time loop). ``controller=None`` is open loop.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import h5py
+import numpy as np
+
+from .fields import Fields, fourier_profiles, kinetic_energy, mode_energy
+from .grid import Grid
+from .solver import ChannelSolver
+
+_BASE_KEYS = ("t", "E_mesh", "E_mode", "E_other", "vu", "vl")
+_PARAM_KEYS = ("reynolds", "dt", "ny", "nz", "beta", "stretching")
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """Wall-transpiration controller interface (``record`` is optional)."""
+
+    def __call__(self, t: float, fields: Fields) -> tuple[complex, complex]:
+        """Wall velocities ``(vu, vl)`` for the next step, from the state at time ``t``."""
+        ...
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Internal state (e.g. estimator states) for checkpoints."""
+        ...
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        """Restore :meth:`get_state` output."""
+        ...
+
+
+@dataclass
+class RunResult:
+    """Outcome of :func:`run_simulation` (the same data is in the HDF5 file)."""
+
+    status: str
+    t_final: float
+    steps: int
+    history: dict[str, np.ndarray]
+    output_path: str
+    wall_time: float
+
+
+def _atomic_h5(path: str, write: Callable[[h5py.File], None]) -> None:
+    """Write an HDF5 file via a temporary file in the same directory and ``os.replace``."""
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=os.path.basename(path) + ".",
+                               suffix=".tmp.h5")
+    os.close(fd)
+    try:
+        with h5py.File(tmp, "w") as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def _params(grid: Grid, reynolds: float, dt: float) -> dict[str, float | int]:
+    return {"reynolds": float(reynolds), "dt": float(dt), "ny": grid.ny, "nz": grid.nz,
+            "beta": grid.beta, "stretching": grid.stretching}
+
+
+def _history_arrays(history: dict[str, list]) -> dict[str, np.ndarray]:
+    out = {}
+    for key, values in history.items():
+        arr = np.asarray(values)
+        if arr.dtype.kind not in "fc":
+            arr = arr.astype(complex if any(isinstance(x, complex) for x in values) else float)
+        out[key] = arr
+    return out
+
+
+def _write_group(f: h5py.File, name: str, data: dict[str, np.ndarray]) -> None:
+    group = f.create_group(name)
+    for key, value in data.items():
+        group.create_dataset(key, data=np.asarray(value))
+
+
+def _read_group(f: h5py.File, name: str) -> dict[str, np.ndarray]:
+    if name not in f:
+        return {}
+    return {key: np.asarray(ds[()]) for key, ds in f[name].items()}
+
+
+def _wall_amplitudes(fields: Fields, grid: Grid) -> tuple[complex, complex]:
+    v = fourier_profiles(fields, grid)["v"]
+    return complex(v[-1]), complex(v[0])
+
+
+def run_simulation(
+    initial: Fields,
+    grid: Grid,
+    reynolds: float,
+    dt: float,
+    t_end: float,
+    output_path: str,
+    controller: Controller | None = None,
+    sample_every: int = 10,
+    checkpoint_every: int | None = 2000,
+    log_every_seconds: float = 5.0,
+    blowup_energy: float = 1.0,
+    logger: logging.Logger | None = None,
+) -> RunResult:
+    """Integrate from ``initial`` to ``t_end`` and write the time history to ``output_path``.
+
+    Args:
+        initial: divergence-free initial fields (ignored when resuming from a checkpoint).
+        grid, reynolds, dt: discretisation and Reynolds number; ``t_end / dt`` is rounded to an
+            integer number of steps and ``t = n dt``.
+        t_end: final time.
+        output_path: HDF5 file with datasets ``t, E_mesh, E_mode, E_other, vu, vl`` (+ one per
+            key returned by ``controller.record(t, fields)``), groups ``final_fields`` and
+            ``grid``, and attributes ``reynolds, dt, ny, nz, beta, stretching, status, t_final,
+            steps``. ``E_mesh`` is eq. (9) by direct integration, ``E_mode`` its beta part,
+            ``E_other = E_mesh - E_mode``.
+        controller: see :class:`Controller`; ``None`` gives zero transpiration (open loop).
+        sample_every: steps between history samples (the first and last steps are always kept).
+        checkpoint_every: steps between checkpoints at ``output_path + '.checkpoint.h5'``
+            (``None`` disables them). An existing checkpoint is resumed from; it is removed once
+            the output has been written.
+        log_every_seconds: wall-time interval of progress messages.
+        blowup_energy: the run stops with status ``'unstable'`` when the energy exceeds this or
+            is not finite (the laminar base flow itself has E = 0.267).
+        logger: defaults to this module's logger.
+    """
+    log = logger if logger is not None else logging.getLogger(__name__)
+    if sample_every < 1:
+        raise ValueError("sample_every must be >= 1")
+    n_steps = round(t_end / dt)
+    if n_steps < 1 or abs(n_steps * dt - t_end) > 1e-9 * max(1.0, abs(t_end)):
+        log.warning("t_end=%g is not a multiple of dt=%g; running %d steps", t_end, dt, n_steps)
+    params = _params(grid, reynolds, dt)
+    checkpoint_path = output_path + ".checkpoint.h5"
+    record = getattr(controller, "record", None) if controller is not None else None
+    solver = ChannelSolver(grid, reynolds, dt)
+    history: dict[str, list] = {key: [] for key in _BASE_KEYS}
+
+    def sample(step: int, fields: Fields, wall: tuple[complex, complex], energy: float) -> None:
+        t = step * dt
+        e_mode = mode_energy(fields, grid)
+        values: dict[str, float | complex] = {"t": t, "E_mesh": energy, "E_mode": e_mode,
+                                              "E_other": energy - e_mode, "vu": wall[0],
+                                              "vl": wall[1]}
+        if record is not None:
+            try:
+                values.update(record(t, fields))
+            except Exception:
+                # Only tolerated on a blown-up state, where diagnostics may legitimately fail.
+                if math.isfinite(energy):
+                    raise
+                values.update({k: math.nan for k in history if k not in _BASE_KEYS})
+        history["t"].append(t)
+        for key, value in values.items():
+            if key != "t":
+                # A key first seen now is NaN-padded for the earlier samples.
+                history.setdefault(key, [math.nan] * (len(history["t"]) - 1)).append(value)
+
+    if os.path.exists(checkpoint_path):
+        with h5py.File(checkpoint_path, "r") as f:
+            for key, value in params.items():
+                if not np.isclose(f.attrs[key], value, rtol=1e-12, atol=0.0):
+                    raise ValueError(f"checkpoint {checkpoint_path} has {key}={f.attrs[key]}, "
+                                     f"run has {value}")
+            step = int(f.attrs["step"])
+            ff = _read_group(f, "fields")
+            fields = Fields(ff["u"], ff["v"], ff["w"])
+            solver.set_state(_read_group(f, "solver"))
+            if controller is not None:
+                controller.set_state(_read_group(f, "controller"))
+            history = {key: list(value) for key, value in _read_group(f, "history").items()}
+            wall = (complex(f.attrs["vu"]), complex(f.attrs["vl"]))
+        log.info("resuming from %s at t=%g", checkpoint_path, step * dt)
+    else:
+        step = 0
+        fields = initial.copy()
+        wall = _wall_amplitudes(fields, grid)
+        sample(0, fields, wall, kinetic_energy(fields, grid))
+
+    def write_checkpoint(f: h5py.File) -> None:
+        f.attrs.update(params)
+        f.attrs.update(step=step, vu=wall[0], vl=wall[1])
+        _write_group(f, "fields", {"u": fields.u, "v": fields.v, "w": fields.w})
+        _write_group(f, "solver", solver.get_state())
+        _write_group(f, "controller", controller.get_state() if controller is not None else {})
+        _write_group(f, "history", _history_arrays(history))
+
+    status = "completed"
+    start_step = step
+    wall_start = last_log = time.monotonic()
+    with np.errstate(all="ignore"):
+        while step < n_steps:
+            t = step * dt
+            if controller is not None:
+                vu, vl = controller(t, fields)
+                wall = (complex(vu), complex(vl))
+            else:
+                wall = (0j, 0j)
+            fields = solver.step(fields, wall)
+            step += 1
+            energy = kinetic_energy(fields, grid)
+            blown_up = not (math.isfinite(energy) and energy <= blowup_energy)
+            if blown_up or step % sample_every == 0 or step == n_steps:
+                sample(step, fields, wall, energy)
+            if blown_up:
+                status = "unstable"
+                log.warning("unstable at t=%g: E=%g (limit %g)", step * dt, energy,
+                            blowup_energy)
+                break
+            if checkpoint_every and step % checkpoint_every == 0 and step < n_steps:
+                _atomic_h5(checkpoint_path, write_checkpoint)
+            now = time.monotonic()
+            if now - last_log >= log_every_seconds:
+                last_log = now
+                rate = (step - start_step) / (now - wall_start)
+                log.info("t=%.4g/%.4g E=%.6e ETA %.0f s", step * dt, n_steps * dt, energy,
+                         (n_steps - step) / rate)
+
+    arrays = _history_arrays(history)
+    t_final = step * dt
+
+    def write_output(f: h5py.File) -> None:
+        for key, value in arrays.items():
+            f.create_dataset(key, data=value)
+        f.attrs.update(params)
+        f.attrs.update(status=status, t_final=t_final, steps=step)
+        _write_group(f, "final_fields", {"u": fields.u, "v": fields.v, "w": fields.w})
+        _write_group(f, "grid", {"y_faces": grid.y_faces, "y_centres": grid.y_centres,
+                                 "z_faces": grid.z_faces, "z_centres": grid.z_centres})
+
+    _atomic_h5(output_path, write_output)
+    if os.path.exists(checkpoint_path):
+        os.remove(checkpoint_path)
+    elapsed = time.monotonic() - wall_start
+    log.info("%s: t=%g, %d steps in %.1f s -> %s", status, t_final, step - start_step, elapsed,
+             output_path)
+    return RunResult(status=status, t_final=t_final, steps=step, history=arrays,
+                     output_path=output_path, wall_time=elapsed)

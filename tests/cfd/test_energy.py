@@ -1,0 +1,89 @@
+"""Test 3: mesh energy (paper eq. 9) vs analytic single-mode energy; Fourier profiles; shear."""
+
+import numpy as np
+from numpy.polynomial import Polynomial as P
+
+from poiseuille_control.cfd import (
+    fields_from_profiles,
+    fourier_profiles,
+    kinetic_energy,
+    make_grid,
+    mode_energy,
+    sample_profiles,
+    wall_shear,
+)
+
+BETA = 2.044
+ONE_M_Y2 = P([1.0, 0.0, -1.0])
+U_T = ONE_M_Y2 * P([0.3, 1.0 + 0.5j, 0.2j])
+V_T = ONE_M_Y2**2 * P([1.0, 0.5j])
+W_T = V_T.deriv() * (1j / BETA)  # continuity: v' + i beta w = 0
+
+
+def _call(p):
+    return lambda y: p(np.asarray(y, dtype=float))
+
+
+def _analytic_energy(*profiles):
+    total = sum((p * P(np.conj(p.coef))) for p in profiles)
+    integral = total.integ()
+    return float(np.real(integral(1.0) - integral(-1.0))) / 8.0
+
+
+def test_single_mode_energy_second_order():
+    exact = _analytic_energy(U_T, V_T, W_T)
+    errs = []
+    for ny in (16, 32, 64):
+        g = make_grid(ny, 12, BETA, 1.5)
+        f = fields_from_profiles(g, _call(U_T), _call(V_T), _call(W_T))
+        e = kinetic_energy(f, g)
+        # a single resolved mode: the z-sum is exact, so mesh and mode energies coincide
+        assert abs(mode_energy(f, g) - e) < 1e-14 * e
+        errs.append(abs(e / exact - 1))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)
+    assert errs[-1] < 2e-3
+
+
+def test_energy_quadrature_with_wall_transpiration():
+    """Wall faces carry half-cell weights (trapezoidal rule) when v is non-zero there."""
+    vu, vl = 0.3 + 0.1j, -0.2j
+    v_t = V_T + P([vu + vl, vu - vl]) / 2  # equals vu at y=+1 and vl at y=-1
+    exact = _analytic_energy(U_T, v_t, W_T)
+    errs = []
+    for ny in (16, 32, 64):
+        g = make_grid(ny, 12, BETA, 1.5)
+        f = sample_profiles(g, _call(U_T), _call(v_t), _call(W_T), vu=vu, vl=vl)
+        errs.append(abs(kinetic_energy(f, g) / exact - 1))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)
+
+
+def test_fourier_profiles_recover_beta_component():
+    g = make_grid(20, 10, BETA, 1.2)
+    base = sample_profiles(g, _call(U_T), _call(V_T), _call(W_T), vu=0.1 - 0.2j, vl=0.05j)
+    f = base.copy()
+    # add a mean (k=0) and a 2 beta harmonic: they must not leak into the beta component
+    f.u += 0.3 * g.y_centres[:, None] ** 2 + np.cos(2 * BETA * g.z_centres)[None, :]
+    f.w += np.sin(2 * BETA * g.z_faces)[None, :] * g.y_centres[:, None]
+    p = fourier_profiles(f, g)
+    np.testing.assert_allclose(p["u"], U_T(g.y_centres), atol=1e-14)
+    np.testing.assert_allclose(p["w"], W_T(g.y_centres), atol=1e-14)
+    np.testing.assert_allclose(p["v"][1:-1], V_T(g.y_faces[1:-1]), atol=1e-14)
+    np.testing.assert_allclose(p["v"][[0, -1]], [0.05j, 0.1 - 0.2j], atol=1e-15)
+    np.testing.assert_allclose(p["y_faces"], g.y_faces)
+    assert kinetic_energy(f, g) - mode_energy(f, g) > 1e-3  # energy outside beta
+
+
+def test_wall_shear_second_order():
+    u_t = ONE_M_Y2 * P([1.0 + 1j, 0.7, 0.4j, 0.3])
+    w_t = ONE_M_Y2 * P([0.2, -1j, 0.5])
+    exact = {"dudy_upper": u_t.deriv()(1.0), "dudy_lower": u_t.deriv()(-1.0),
+             "dwdy_upper": w_t.deriv()(1.0), "dwdy_lower": w_t.deriv()(-1.0)}
+    errs = []
+    for ny in (32, 64, 128):
+        g = make_grid(ny, 8, BETA, 1.5)
+        s = wall_shear(sample_profiles(g, _call(u_t), lambda y: 0 * y, _call(w_t)), g)
+        errs.append(max(abs(s[k] - exact[k]) for k in exact))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)

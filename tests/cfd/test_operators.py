@@ -1,0 +1,139 @@
+"""Grid and discrete-operator consistency: eigenbases, Fourier symbols, Poisson residual."""
+
+import numpy as np
+import pytest
+import scipy.fft
+
+from poiseuille_control.cfd import make_grid
+from poiseuille_control.cfd.convection import explicit_terms
+from poiseuille_control.cfd.fields import Fields, project
+from poiseuille_control.cfd.operators import (
+    YEigen,
+    laplacian_centres,
+    laplacian_faces,
+    y_matrix_centres,
+    y_matrix_faces,
+    y_matrix_poisson,
+    z_symbols,
+)
+from poiseuille_control.cfd.poisson import PoissonSolver
+
+BETA = 2.044
+
+
+def test_grid_geometry():
+    g = make_grid(20, 12, BETA, stretching=1.8)
+    assert g.y_faces[0] == -1.0 and g.y_faces[-1] == 1.0
+    assert np.all(g.dy > 0) and np.isclose(g.dy.sum(), 2.0)
+    assert g.dy[0] < 0.5 * g.dy[g.ny // 2]  # clustered towards the walls
+    np.testing.assert_allclose(g.y_centres, 0.5 * (g.y_faces[1:] + g.y_faces[:-1]))
+    np.testing.assert_allclose(g.dy[::-1], g.dy)  # symmetric about the centreline
+    assert np.isclose(g.nz * g.dz, 2 * np.pi / BETA)
+    np.testing.assert_allclose(g.z_centres - g.z_faces, 0.5 * g.dz)
+    uniform = make_grid(20, 12, BETA)
+    np.testing.assert_allclose(uniform.dy, 0.1)
+
+
+@pytest.mark.parametrize("builder", [y_matrix_centres, y_matrix_faces, y_matrix_poisson])
+def test_eigenbasis_reconstructs_operator(builder):
+    a, weights = builder(make_grid(24, 8, BETA, stretching=2.0))
+    eig = YEigen.from_matrix(a, weights)
+    np.testing.assert_allclose(eig.s @ np.diag(eig.lam) @ eig.s_inv, a, atol=1e-9 * abs(a).max())
+    np.testing.assert_allclose(eig.s @ eig.s_inv, np.eye(len(a)), atol=1e-12)
+
+
+def test_physical_laplacians_match_matrices_and_symbols():
+    g = make_grid(16, 8, BETA, stretching=1.5)
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(g.ny, g.nz))
+    sym = z_symbols(g)["second"]
+    a_c, _ = y_matrix_centres(g)
+    expect = a_c @ q + scipy.fft.irfft(sym * scipy.fft.rfft(q, axis=1), n=g.nz, axis=1)
+    np.testing.assert_allclose(laplacian_centres(q, g), expect, atol=1e-10)
+    v = rng.normal(size=(g.ny + 1, g.nz))
+    v[0] = v[-1] = 0.0
+    a_f, _ = y_matrix_faces(g)
+    vi = v[1:-1]
+    expect = a_f @ vi + scipy.fft.irfft(sym * scipy.fft.rfft(vi, axis=1), n=g.nz, axis=1)
+    np.testing.assert_allclose(laplacian_faces(v, g), expect, atol=1e-10)
+
+
+def test_poisson_solver_residual():
+    g = make_grid(32, 16, BETA, stretching=1.5)
+    yc, zc = np.meshgrid(g.y_centres, g.z_centres, indexing="ij")
+    rhs = np.cos(np.pi * yc) * np.cos(BETA * zc) + yc**2 * np.sin(2 * BETA * zc) + yc
+    rhs -= (g.dy @ rhs.sum(axis=1)) / (2 * g.nz)  # compatibility with the Neumann walls
+    phi = PoissonSolver(g).solve(rhs)
+    a, _ = y_matrix_poisson(g)
+    lap = a @ phi + (np.roll(phi, -1, 1) - 2 * phi + np.roll(phi, 1, 1)) / g.dz**2
+    assert np.abs(lap - rhs).max() < 1e-11 * np.abs(rhs).max()
+    assert abs(g.dy @ phi.sum(axis=1)) < 1e-12 * np.abs(phi).max()  # null mode removed
+
+
+def _random_solenoidal(g, rng, amp=0.1):
+    u = np.zeros((g.ny, g.nz))
+    v = np.zeros((g.ny + 1, g.nz))
+    w = np.zeros((g.ny, g.nz))
+    yc, yf = g.y_centres, g.y_faces[1:-1]
+    for m in range(4):
+        ec, ef = np.exp(1j * m * BETA * g.z_centres), np.exp(1j * m * BETA * g.z_faces)
+        for arr, y, e in ((u, yc, ec), (w, yc, ef)):
+            c = rng.normal(size=4) + 1j * rng.normal(size=4)
+            arr += amp * np.real(((1 - y**2) * np.polyval(c, y))[:, None] * e)
+        c = rng.normal(size=4) + 1j * rng.normal(size=4)
+        v[1:-1] += amp * np.real(((1 - yf**2) * np.polyval(c, yf))[:, None] * ec)
+    return project(Fields(u, v, w), g)
+
+
+def test_convection_is_energy_neutral():
+    """Skew-symmetric convection: sum(q . N(q)) = 0 for solenoidal fields with closed walls."""
+    g = make_grid(20, 12, BETA, stretching=1.8)
+    f = _random_solenoidal(g, np.random.default_rng(5))
+    ru, rv, rw = explicit_terms(f, g)
+    ru_conv = ru - 2.0 * g.y_centres[:, None] * 0.5 * (f.v[1:] + f.v[:-1])
+    scale = np.abs(ru).max() * np.abs(f.u).max() * 2 * g.lz
+    assert abs(g.dy @ (f.u * ru_conv).sum(axis=1) * g.dz) < 1e-13 * scale
+    vw = (g.hc @ (f.v[1:-1] * rv).sum(axis=1) + g.dy @ (f.w * rw).sum(axis=1)) * g.dz
+    assert abs(vw) < 1e-13 * scale
+    # ... while lift-up does produce energy: the check above is not vacuous.
+    assert abs(g.dy @ (f.u * (ru - ru_conv)).sum(axis=1) * g.dz) > 1e-6 * scale
+
+
+def _vortex_with_streak(g):
+    """Discretely solenoidal (v, w) from a corner streamfunction psi = (1-y^2)^2 cos(beta z)."""
+    yf = g.y_faces[:, None]
+    zf = np.concatenate([g.z_faces, [g.lz]])[None, :]
+    psi = (1 - yf**2) ** 2 * np.cos(BETA * zf)  # at (y_faces, z_faces), periodic copy appended
+    v = np.diff(psi, axis=1) / g.dz
+    w = -np.diff(psi[:, :-1], axis=0) / g.dy[:, None]
+    yc, zc = np.meshgrid(g.y_centres, g.z_centres, indexing="ij")
+    u = (1 - yc**2) * (0.5 + np.sin(BETA * zc))
+    return Fields(u, v, w)
+
+
+def test_convection_second_order_on_stretched_grid():
+    """Explicit terms -(u.grad)u - v U_b' against the analytic values at every staggered point."""
+    b = BETA
+
+    def exact(y, z, comp):
+        s, c, q = np.sin(b * z), np.cos(b * z), 1 - y**2
+        v, w = -b * q**2 * s, 4 * y * q * c
+        if comp == "u":
+            return -(v * (-2 * y) * (0.5 + s) + w * q * b * c) + 2 * y * v
+        if comp == "v":
+            return -(v * 4 * b * y * q * s + w * (-(b**2) * q**2 * c))
+        return -(v * (4 - 12 * y**2) * c + w * (-4 * b * y * q * s))
+
+    errs = []
+    for n in (16, 32, 64):
+        g = make_grid(n, n, BETA, stretching=1.5)
+        f = _vortex_with_streak(g)
+        ru, rv, rw = explicit_terms(f, g)
+        yc, zc = np.meshgrid(g.y_centres, g.z_centres, indexing="ij")
+        yi, zi = np.meshgrid(g.y_faces[1:-1], g.z_centres, indexing="ij")
+        yw, zw = np.meshgrid(g.y_centres, g.z_faces, indexing="ij")
+        errs.append([np.abs(ru - exact(yc, zc, "u")).max(), np.abs(rv - exact(yi, zi, "v")).max(),
+                     np.abs(rw - exact(yw, zw, "w")).max()])
+    errs = np.array(errs)
+    orders = np.log2(errs[:-1] / errs[1:])
+    assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)

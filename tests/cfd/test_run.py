@@ -1,0 +1,145 @@
+"""Tests 5-6: run driver (HDF5 history, checkpoint/resume, blow-up handling, speed)."""
+
+import logging
+import os
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from poiseuille_control.cfd import (
+    Fields,
+    fields_from_profiles,
+    make_grid,
+    run_simulation,
+    wall_shear,
+)
+
+BETA = 2.044
+R = 5000.0
+
+
+def _vortex(g, amp=1e-4):
+    return fields_from_profiles(
+        g,
+        lambda y: 0.0 * y,
+        lambda y: amp * (1 - y**2) ** 2 + 0j,
+        lambda y: 1j * amp * (-4.0 * y * (1 - y**2)) / BETA,
+    )
+
+
+class Interrupted(RuntimeError):
+    pass
+
+
+class IntegralController:
+    """Stateful test controller: wall velocity from the time-integral of the upper wall shear."""
+
+    def __init__(self, grid, dt, gain=0.01, interrupt_after=None):
+        self.grid, self.dt, self.gain = grid, dt, gain
+        self.interrupt_after = interrupt_after
+        self.acc = np.zeros(1, dtype=complex)
+
+    def __call__(self, t: float, fields: Fields) -> tuple[complex, complex]:
+        if self.interrupt_after is not None and t > self.interrupt_after:
+            raise Interrupted(f"simulated interruption at t={t}")
+        self.acc += wall_shear(fields, self.grid)["dudy_upper"] * self.dt
+        a = complex(self.acc[0])
+        return self.gain * a, -0.5j * self.gain * a
+
+    def get_state(self):
+        return {"acc": self.acc.copy()}
+
+    def set_state(self, state):
+        self.acc = np.array(state["acc"], dtype=complex)
+
+    def record(self, t, fields):
+        return {"acc": complex(self.acc[0]), "acc_abs": float(abs(self.acc[0]))}
+
+
+def _read(path):
+    with h5py.File(path, "r") as f:
+        data = {k: f[k][()] for k in f if isinstance(f[k], h5py.Dataset)}
+        final = {k: f["final_fields"][k][()] for k in f["final_fields"]}
+        return data, final, dict(f.attrs)
+
+
+def test_checkpoint_resume_equals_single_run(tmp_path):
+    g = make_grid(16, 8, BETA, 1.5)
+    dt, t_end = 0.1, 20.0
+    init = _vortex(g, 1e-3)
+    kwargs = dict(grid=g, reynolds=R, dt=dt, t_end=t_end, sample_every=3, checkpoint_every=50)
+
+    one = str(tmp_path / "one.h5")
+    run_simulation(init, output_path=one, controller=IntegralController(g, dt), **kwargs)
+    assert not os.path.exists(one + ".checkpoint.h5")
+
+    two = str(tmp_path / "two.h5")
+    with pytest.raises(Interrupted):
+        run_simulation(init, output_path=two,
+                       controller=IntegralController(g, dt, interrupt_after=10.05), **kwargs)
+    assert not os.path.exists(two) and os.path.exists(two + ".checkpoint.h5")
+    with h5py.File(two + ".checkpoint.h5", "r") as f:
+        assert f.attrs["step"] == 100
+    # resume with a fresh controller: its state must come from the checkpoint
+    res = run_simulation(init, output_path=two, controller=IntegralController(g, dt), **kwargs)
+    assert res.status == "completed" and not os.path.exists(two + ".checkpoint.h5")
+
+    d1, f1, a1 = _read(one)
+    d2, f2, a2 = _read(two)
+    assert set(d1) == set(d2) >= {"t", "E_mesh", "E_mode", "E_other", "vu", "vl", "acc", "acc_abs"}
+    for key in d1:
+        np.testing.assert_allclose(d2[key], d1[key], rtol=1e-13, atol=0, err_msg=key)
+    for key in f1:
+        np.testing.assert_allclose(f2[key], f1[key], rtol=1e-13, atol=1e-300, err_msg=key)
+    assert a1["status"] == a2["status"] == "completed"
+    assert a1["t_final"] == pytest.approx(t_end)
+    for key, value in {"reynolds": R, "dt": dt, "ny": 16, "nz": 8, "beta": BETA}.items():
+        assert a1[key] == pytest.approx(value)
+    t = d1["t"]
+    assert t[0] == 0.0 and t[-1] == pytest.approx(t_end) and np.all(np.diff(t) > 0)
+    assert d1["vu"].dtype.kind == "c" and np.abs(d1["vu"][1:]).max() > 0  # closed loop acted
+    np.testing.assert_allclose(d1["E_other"], d1["E_mesh"] - d1["E_mode"])
+
+
+@pytest.mark.parametrize("mode", ["gain", "nan", "limit"])
+def test_unstable_run_is_recorded(tmp_path, mode):
+    g = make_grid(12, 8, BETA, 1.0)
+    dt = 0.1
+    init = _vortex(g, 1e-3)
+    path = str(tmp_path / f"{mode}.h5")
+    controller = None
+    limit = 1.0
+    if mode == "gain":
+        controller = IntegralController(g, dt, gain=1e12)
+    elif mode == "nan":
+        controller = IntegralController(g, dt, gain=np.nan)
+    else:
+        limit = 1e-12
+    res = run_simulation(init, g, R, dt, 50.0, path, controller=controller, sample_every=5,
+                         checkpoint_every=2, blowup_energy=limit)
+    assert res.status == "unstable"
+    data, _, attrs = _read(path)
+    assert attrs["status"] == "unstable" and attrs["t_final"] < 50.0
+    assert data["t"][-1] == pytest.approx(attrs["t_final"])
+    last = data["E_mesh"][-1]
+    assert not (np.isfinite(last) and last <= limit)
+    assert not os.path.exists(path + ".checkpoint.h5")
+
+
+def test_coarse_run_to_t100_is_fast(tmp_path, caplog):
+    g = make_grid(24, 16, BETA, 1.5)
+    path = str(tmp_path / "coarse.h5")
+    start = time.perf_counter()
+    with caplog.at_level(logging.INFO, logger="poiseuille_control.cfd.run"):
+        res = run_simulation(_vortex(g), g, R, 0.05, 100.0, path, sample_every=20,
+                             checkpoint_every=500, log_every_seconds=0.0)
+    elapsed = time.perf_counter() - start
+    assert elapsed < 30.0
+    assert res.status == "completed" and res.steps == 2000
+    data, final, _ = _read(path)
+    assert len(data["t"]) == 101
+    assert data["E_mesh"][-1] > 50 * data["E_mesh"][0]  # lift-up growth by t = 100
+    assert final["v"].shape == (25, 16)
+    assert any("ETA" in r.getMessage() for r in caplog.records)

@@ -1,0 +1,123 @@
+"""The Snakemake workflow end to end on config/quick.yaml, and what a change reruns (issue 5).
+
+Runs on a temporary copy of the workflow (Snakefile, workflow/, config/) beside a link to
+../shared, so the checkout's results/ is never touched.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from poiseuille_control.artefacts import read_h5
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+
+pytestmark = pytest.mark.e2e
+
+
+def copy_workflow(root: Path) -> Path:
+    work = root / "main"
+    work.mkdir()
+    for item in ("Snakefile", "workflow", "config"):
+        src = REPO / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
+    (root / "shared").symlink_to(REPO.parent / "shared")
+    return work
+
+
+def snakemake(
+    work: Path, *args: str, config: str = "config/quick.yaml"
+) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [str(SNAKEMAKE), "--cores", "2", "--configfile", config, *args],
+        cwd=work, capture_output=True, text=True, timeout=900,
+    )
+
+
+def planned_rules(result: subprocess.CompletedProcess) -> dict[str, int]:
+    """Rule -> job count from a dry run's job stats table."""
+    assert result.returncode == 0, result.stderr[-3000:]
+    text = result.stdout + result.stderr
+    if "Nothing to be done" in text:
+        return {}
+    stats = text.split("Job stats:")[1].split("total")[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", stats, re.M)}
+
+
+def with_config(work: Path, change) -> str:
+    cfg = yaml.safe_load((work / "config" / "quick.yaml").read_text())
+    change(cfg)
+    (work / "config" / "changed.yaml").write_text(yaml.safe_dump(cfg))
+    return "config/changed.yaml"
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory) -> Path:
+    work = copy_workflow(tmp_path_factory.mktemp("workflow"))
+    result = snakemake(work)
+    assert result.returncode == 0, result.stderr[-5000:]
+    return work
+
+
+def test_quick_workflow_produces_every_figure_and_table(finished, published):
+    for n in range(1, 16):
+        for ext in ("png", "pdf"):
+            assert (finished / f"results/figures/fig{n:02d}.{ext}").stat().st_size > 1000
+    table1 = (finished / "results/tables/table1.csv").read_text().splitlines()
+    assert table1[0] == "quantity,paper,reproduced,rel_error"
+    assert len(table1) == 1 + 8
+    rows = {line.split(",")[0]: float(line.split(",")[2]) for line in table1[1:]}
+    paper = published["table1"]["eigensystem"]["ol"]
+    assert rows["eigensystem.ol"] == pytest.approx(paper, rel=1e-3)
+    data, attrs = read_h5(finished / "results/models/N24.h5")
+    assert attrs["N"] == 24 and attrs["beta"] == 2.044 and "git_revision" in attrs
+    assert data["A"].shape == (46, 46)
+
+
+def test_noop_rerun(finished):
+    assert planned_rules(snakemake(finished, "-n")) == {}
+
+
+def test_changing_the_lqr_weight_reruns_only_what_depends_on_it(finished):
+    config = with_config(finished, lambda c: c["lqr"].__setitem__("r", 100.0))
+    rules = planned_rules(snakemake(finished, "-n", config=config))
+    assert {"lqr", "lqr_bound", "linsim_lqr", "linsim_lqg", "table1", "table2"} <= set(rules)
+    assert not {"model", "open_loop_bound", "lqr_sweep", "linsim_open_loop", "lqe"} & set(rules)
+
+
+def test_changing_the_reynolds_number_rebuilds_the_models(finished):
+    config = with_config(finished, lambda c: c["case"].__setitem__("reynolds", 4000.0))
+    rules = planned_rules(snakemake(finished, "-n", config=config))
+    assert rules["model"] == len({12, 16, 24})
+
+
+def test_single_target_builds_only_what_table1_needs(tmp_path):
+    work = copy_workflow(tmp_path)
+    rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
+    assert set(rules) == {"model", "open_loop_bound", "lqr", "lqr_bound", "linsim_open_loop",
+                          "linsim_lqr", "table1"}
+
+
+@pytest.mark.parametrize(
+    "change,needle",
+    [
+        (lambda c: c["lqr"].__setitem__("weight", 1.0), "lqr: Additional properties"),
+        (lambda c: c["N"].__setitem__("production", 4), "N.production: 4 is less than"),
+        (lambda c: c["lqe"].__setitem__("process_noise", "white"), "lqe.process_noise: 'white'"),
+    ],
+)
+def test_bad_config_stops_with_one_line(tmp_path, change, needle):
+    work = copy_workflow(tmp_path)
+    result = snakemake(work, "-n", config=with_config(work, change))
+    assert result.returncode != 0
+    lines = [line for line in result.stderr.splitlines() if line.startswith("config error")]
+    assert len(lines) == 1 and needle in lines[0], result.stderr
+    assert not (work / "results").exists()
