@@ -11,6 +11,7 @@ include: "workflow/rules/modes.smk"
 include: "workflow/rules/linsim.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/cfd.smk"
 
 
 rule all:

@@ -35,3 +35,22 @@ linsim:
 
 modes:
   n_modes: 25
+
+cfd:                         # non-linear finite-volume runs (section 6.7, Table 3)
+  grid: {ny: 96, nz: 32, stretching: 2.0}
+  dt: 0.05
+  t_end: 1000.0
+  table_window: 600.0        # Table 3: max over t < 600
+  sample_every: 10
+  checkpoint_every: 2000
+  blowup_energy: 1.0         # E above this (laminar base flow: 4/15) = unstable
+  runs:
+    ol: [1, 5625, 10000]
+    lqr: [1, 10000]
+    lqg: [1, 5625, 10000]
+  convergence:               # grid study of the OL 10^4 E_0 run (with the production grid)
+    multiple: 10000
+    grids:
+      - {ny: 48, nz: 16, stretching: 2.0}
+      - {ny: 64, nz: 24, stretching: 2.0}
+      - {ny: 128, nz: 48, stretching: 2.0}

@@ -35,3 +35,20 @@ linsim:
 
 modes:
   n_modes: 10
+
+cfd:
+  grid: {ny: 24, nz: 12, stretching: 2.0}
+  dt: 0.1
+  t_end: 300.0
+  table_window: 600.0
+  sample_every: 10
+  checkpoint_every: 500
+  blowup_energy: 1.0
+  runs:
+    ol: [1, 5625, 10000]
+    lqr: [1, 10000]
+    lqg: [1, 5625, 10000]
+  convergence:
+    multiple: 10000
+    grids:
+      - {ny: 16, nz: 8, stretching: 2.0}

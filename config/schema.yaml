@@ -14,7 +14,19 @@ definitions:
   positive:
     type: number
     exclusiveMinimum: 0
-required: [case, outputs, threads, published, N, energy, lqr, lqe, lqg, linsim, modes]
+  multiples:
+    type: array
+    items: {type: integer, minimum: 1}
+    uniqueItems: true
+  grid:
+    type: object
+    additionalProperties: false
+    required: [ny, nz, stretching]
+    properties:
+      ny: {type: integer, minimum: 8}
+      nz: {type: integer, minimum: 4}
+      stretching: {type: number, minimum: 0}
+required: [case, outputs, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
 properties:
   case:
     type: object
@@ -86,3 +98,30 @@ properties:
       n_modes: {type: integer, minimum: 2}
   cfd:
     type: object
+    additionalProperties: false
+    required: [grid, dt, t_end, table_window, sample_every, checkpoint_every, blowup_energy,
+               runs, convergence]
+    properties:
+      grid: {$ref: "#/definitions/grid"}
+      dt: {$ref: "#/definitions/positive"}
+      t_end: {$ref: "#/definitions/positive"}
+      table_window: {$ref: "#/definitions/positive"}
+      sample_every: {type: integer, minimum: 1}
+      checkpoint_every: {type: integer, minimum: 1}
+      blowup_energy: {$ref: "#/definitions/positive"}
+      runs:
+        type: object
+        additionalProperties: false
+        properties:
+          ol: {$ref: "#/definitions/multiples"}
+          lqr: {$ref: "#/definitions/multiples"}
+          lqg: {$ref: "#/definitions/multiples"}
+      convergence:
+        type: object
+        additionalProperties: false
+        required: [multiple, grids]
+        properties:
+          multiple: {$ref: "#/definitions/positive"}
+          grids:
+            type: array
+            items: {$ref: "#/definitions/grid"}

@@ -68,7 +68,7 @@ def finished(tmp_path_factory) -> Path:
 
 
 def test_quick_workflow_produces_every_figure_and_table(finished, published):
-    for n in range(1, 16):
+    for n in range(1, 20):
         for ext in ("png", "pdf"):
             assert (finished / f"results/figures/fig{n:02d}.{ext}").stat().st_size > 1000
     table1 = (finished / "results/tables/table1.csv").read_text().splitlines()

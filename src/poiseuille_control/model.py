@@ -24,7 +24,9 @@ paper's wording) produces spurious complex eigenvalue pairs for alpha = 0 that t
 search exploits; the interior points of the lower degree give a spectrum free of them.
 
 Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise component,
-default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.
+default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.  They are shear
+rates unless ``shear_stress=True``, which gives the wall shear stresses
+tau / (rho U_cl^2) = (1/R) du/dy (C scaled by 1/R).
 """
 
 from __future__ import annotations
@@ -180,6 +182,7 @@ class PlantModel:
     orr_sommerfeld_points: NDArray[np.float64]
     squire_points: NDArray[np.float64]
     outputs: str
+    shear_stress: bool = False
 
     @property
     def layout(self) -> StateLayout:
@@ -292,12 +295,18 @@ def _assemble(
     return A, B, shear, y_os, y_sq
 
 
-def build_model(params: FlowParameters, outputs: str = "streamwise") -> PlantModel:
+def build_model(
+    params: FlowParameters, outputs: str = "streamwise", shear_stress: bool = False
+) -> PlantModel:
     """Assemble the complex plant model of eq. 5 for any alpha, beta, R and N >= 8.
 
     Assembled in the internal well-conditioned basis, then transformed exactly to the
     paper's states by the banded, block-triangular map x = to_paper @ x_internal (the paper's
     a_v,0..N-4 and a_eta,0..N-2 are the leading Chebyshev coefficients).
+
+    ``shear_stress=True`` measures the non-dimensional wall shear stresses (1/R) du/dy,
+    (1/R) dw/dy instead of the shear rates: C is divided by R.  Only an estimator designed
+    with V = s I sees the difference (it amounts to V = s R^2 I on the shear rates).
     """
     if outputs not in OUTPUT_CHOICES:
         raise ValueError(f"outputs must be one of {OUTPUT_CHOICES}, got {outputs!r}")
@@ -308,6 +317,8 @@ def build_model(params: FlowParameters, outputs: str = "streamwise") -> PlantMod
         C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
     else:
         C_g = shear[outputs]
+    if shear_stress:
+        C_g = C_g / params.reynolds
     to_paper = np.vstack([G_v[: N - 3], G_eta[: N - 1], np.eye(layout.size)[layout.wall]])
     from_paper = np.linalg.solve(to_paper, np.eye(layout.size))
     return PlantModel(
@@ -322,6 +333,7 @@ def build_model(params: FlowParameters, outputs: str = "streamwise") -> PlantMod
         orr_sommerfeld_points=y_os,
         squire_points=y_sq,
         outputs=outputs,
+        shear_stress=bool(shear_stress),
     )
 
 

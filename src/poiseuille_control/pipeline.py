@@ -210,3 +210,91 @@ def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
     data = modal_analysis(model, K, n_modes=int(n_modes), bound=bound)
     system = data.pop("system")
     write_h5(output, data, {"system": system, "N": model.params.N})
+
+
+def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str,
+              system: str, multiple: float, grid: dict, dt: float, t_end: float,
+              sample_every: int, checkpoint_every: int, blowup_energy: float,
+              lqr_path: str | None = None, lqe_path: str | None = None) -> None:
+    """One non-linear run (section 6.7): X_worst of ``bound_path`` at E(0) = multiple * E_0.
+
+    ``system`` is 'ol' (open loop, LQE observing), 'lqr' or 'lqg'.  E_0 comes from the
+    open-loop bound artefact ``reference_path``.  Resumes from its checkpoint if one exists.
+    """
+    import logging
+
+    from .cfd import make_grid, run_simulation
+    from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
+
+    model = load_model(model_path)
+    x0 = read_h5(bound_path)[0]["x_worst"]
+    E0 = float(read_h5(reference_path)[0]["E0"])
+    mesh = make_grid(int(grid["ny"]), int(grid["nz"]), model.params.beta,
+                     stretching=float(grid["stretching"]))
+    fields, scale = initial_fields(model, x0, mesh, float(multiple) * E0)
+    wall0 = scale * x0[model.layout.wall]
+    K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
+    L = read_h5(lqe_path)[0]["L_complex"] if lqe_path else None
+    if system == "lqr":
+        controller = StateFeedback(model, mesh, K, dt, wall0)
+    elif system in ("ol", "lqg"):
+        controller = EstimatorFeedback(model, mesh, L, dt, wall0, K if system == "lqg" else None)
+    else:
+        raise ValueError(f"system must be 'ol', 'lqr' or 'lqg', got {system!r}")
+    # The run writes (and checkpoints) beside the artefact; it is renamed into place only
+    # once complete and annotated, so a killed job resumes and leaves no partial artefact.
+    partial = f"{output}.partial.h5"
+    run_simulation(
+        fields, mesh, model.params.reynolds, dt, t_end, partial, controller=controller,
+        sample_every=int(sample_every), checkpoint_every=int(checkpoint_every),
+        blowup_energy=float(blowup_energy), logger=logging.getLogger(f"cfd.{system}"),
+    )
+    import os
+
+    import h5py
+
+    from .artefacts import provenance
+
+    with h5py.File(partial, "a") as f:
+        f.attrs.update(provenance() | {"system": system, "E0_multiple": float(multiple),
+                                       "E0": E0, "N": model.params.N})
+    os.replace(partial, output)
+
+
+def table3_stage(published: str, csv_path: str, md_path: str, window: float,
+                 **runs: str) -> None:
+    """Table 3 from the CFD runs: max over t < window of E and E_est, and the unstable flag."""
+    from .tables import comparison_rows, table3_values, write_table
+
+    rows = comparison_rows(*table3_values(_published(published)["table3"], runs, window))
+    write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
+                f"{window:g}")
+
+
+def grid_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
+    """Peak energy of the same CFD run on several grids against the finest (issue 4)."""
+    import os
+
+    rows = []
+    for name, path in runs.items():
+        data, attrs = read_h5(path)
+        mask = data["t"] < window
+        i = int(np.argmax(np.where(mask, data["E_mesh"], -np.inf)))
+        rows.append({"grid": name, "ny": int(attrs["ny"]), "nz": int(attrs["nz"]),
+                     "E_max": float(data["E_mesh"][i]), "t": float(data["t"][i])})
+    rows.sort(key=lambda r: r["ny"] * r["nz"])
+    finest = rows[-1]["E_max"]
+    for row in rows:
+        row["rel_to_finest"] = row["E_max"] / finest - 1.0
+    header = "grid,ny,nz,E_max,t,rel_to_finest"
+    lines = [header] + [f"{r['grid']},{r['ny']},{r['nz']},{r['E_max']:.6g},{r['t']:.4g},"
+                        f"{r['rel_to_finest']:.4g}" for r in rows]
+    md = ["### CFD grid convergence (peak E, OL run)", "",
+          "| grid | ny | nz | max E | t | vs finest |", "|---|---:|---:|---:|---:|---:|"]
+    md += [f"| {r['grid']} | {r['ny']} | {r['nz']} | {r['E_max']:.5g} | {r['t']:.4g} | "
+           f"{100 * r['rel_to_finest']:+.2f} % |" for r in rows]
+    for path, text in ((csv_path, "\n".join(lines) + "\n"), (md_path, "\n".join(md) + "\n")):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        tmp = f"{path}.tmp"
+        Path(tmp).write_text(text)
+        os.replace(tmp, path)

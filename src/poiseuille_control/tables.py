@@ -101,3 +101,49 @@ def table2_values(ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
         "lqg_theta": _scalar(lqg_sim, "peak_E"),
         "lqg_lqe_theta_est": _scalar(lqg_sim, f"peak_{estimate}"),
     }
+
+
+SYSTEM_KEYS = {"OL/LQE": "ol", "LQR": "lqr", "LQG": "lqg"}
+
+
+def run_name(system: str, multiple: float) -> str:
+    """Input name of a CFD run artefact, e.g. 'ol_m5625'."""
+    return f"{SYSTEM_KEYS.get(system, system)}_m{int(multiple)}"
+
+
+def _windowed_peak(t, values, window: float) -> tuple[float, float]:
+    import numpy as np
+
+    mask = (t < window) & np.isfinite(values)
+    if not mask.any():
+        return math.nan, math.nan
+    i = int(np.argmax(np.where(mask, values, -np.inf)))
+    return float(values[i]), float(t[i])
+
+
+def table3_values(published: list[dict], runs: Mapping[str, str],
+                  window: float) -> tuple[dict, dict]:
+    """(published, reproduced) flat dicts for Table 3; ``runs`` maps run names to artefacts.
+
+    Quantities are '<system>.m<multiple>.<field>' with fields E_max, t, E_est_max, t_est and,
+    where the paper marks the run unstable, 'unstable' (1 = unstable).
+    """
+    paper: dict[str, float] = {}
+    reproduced: dict[str, float] = {}
+    for row in published:
+        name = run_name(row["system"], row["E0_multiple"])
+        prefix = f"{row['system']}.m{int(row['E0_multiple'])}"
+        data, attrs = read_h5(runs[name])
+        E_max, t = _windowed_peak(data["t"], data["E_mesh"], window)
+        found = {"E_max": E_max, "t": t}
+        if "E_est" in data:
+            found["E_est_max"], found["t_est"] = _windowed_peak(data["t"], data["E_est"], window)
+        found["unstable"] = 1.0 if str(attrs["status"]) == "unstable" else 0.0
+        for field in ("E_max", "t", "E_est_max", "t_est"):
+            if field in row:
+                paper[f"{prefix}.{field}"] = float(row[field])
+                reproduced[f"{prefix}.{field}"] = found.get(field, math.nan)
+        if row.get("unstable"):
+            paper[f"{prefix}.unstable"] = 1.0
+            reproduced[f"{prefix}.unstable"] = found["unstable"]
+    return paper, reproduced

@@ -26,7 +26,9 @@ def check_streamwise_constant(model: PlantModel) -> None:
         )
 
 
-def initial_fields(model: PlantModel, x: NDArray, grid: Grid, energy: float) -> tuple[Fields, float]:
+def initial_fields(
+    model: PlantModel, x: NDArray, grid: Grid, energy: float
+) -> tuple[Fields, float]:
     """Mesh fields of the paper state ``x`` made divergence-free and scaled to ``energy``.
 
     Returns the fields and the amplitude factor applied to ``x`` (energy by mesh integration).
@@ -86,7 +88,8 @@ def measured_outputs(model: PlantModel, fields: Fields, grid: Grid) -> NDArray:
     shear = wall_shear(fields, grid)
     stream = [shear["dudy_upper"], shear["dudy_lower"]]
     span = [shear["dwdy_upper"], shear["dwdy_lower"]]
-    return np.asarray({"streamwise": stream, "spanwise": span, "both": stream + span}[model.outputs])
+    chosen = {"streamwise": stream, "spanwise": span, "both": stream + span}[model.outputs]
+    return np.asarray(chosen)
 
 
 class _WallIntegrator:

@@ -1,0 +1,138 @@
+# Non-linear finite-volume Navier-Stokes runs (section 6.7), Table 3, figures 16-19.
+
+CFD = config["cfd"]
+CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
+
+
+def cfd_inputs(wildcards):
+    prod = f"N{N_PROD}"
+    inputs = {
+        "model_path": f"{RESULTS}/models/{prod}.h5",
+        "reference_path": f"{RESULTS}/bounds/open_loop_{prod}.h5",
+    }
+    if wildcards.system == "ol":
+        inputs["bound_path"] = f"{RESULTS}/bounds/open_loop_{prod}.h5"
+    elif wildcards.system == "lqr":
+        inputs["bound_path"] = f"{RESULTS}/bounds/lqr_{prod}.h5"
+    else:
+        inputs["bound_path"] = lqg_initial_condition(type("W", (), {"N": N_PROD}))
+    if wildcards.system in ("lqr", "lqg"):
+        inputs["lqr_path"] = f"{RESULTS}/synthesis/lqr_{prod}.h5"
+    if wildcards.system in ("ol", "lqg"):
+        inputs["lqe_path"] = f"{RESULTS}/synthesis/lqe_{LQE_KIND}_{prod}.h5"
+    return inputs
+
+
+CFD_RUN_PARAMS = dict(
+    stage="cfd_stage",
+    dt=CFD["dt"],
+    t_end=CFD["t_end"],
+    sample_every=CFD["sample_every"],
+    checkpoint_every=CFD["checkpoint_every"],
+    blowup_energy=CFD["blowup_energy"],
+)
+
+
+rule cfd_run:
+    input:
+        unpack(cfd_inputs),
+    output:
+        output=f"{RESULTS}/cfd/{{system}}_m{{m}}.h5",
+    wildcard_constraints:
+        system="ol|lqr|lqg",
+        m=r"\d+",
+    params:
+        **CFD_RUN_PARAMS,
+        system=lambda wc: wc.system,
+        multiple=lambda wc: int(wc.m),
+        grid=CFD["grid"],
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule cfd_grid_study:
+    input:
+        unpack(lambda wc: cfd_inputs(type("W", (), {"system": "ol"}))),
+    output:
+        output=f"{RESULTS}/cfd/convergence/grid{{i}}.h5",
+    wildcard_constraints:
+        i=r"\d+",
+    params:
+        **CFD_RUN_PARAMS,
+        system="ol",
+        multiple=CFD["convergence"]["multiple"],
+        grid=lambda wc: CFD["convergence"]["grids"][int(wc.i)],
+    threads: 1
+    resources:
+        runtime=120,
+        mem_mb=4000,
+    log:
+        f"{RESULTS}/logs/cfd_grid{{i}}.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule table3:
+    input:
+        published=config["published"],
+        **{f"{s}_m{m}": f"{RESULTS}/cfd/{s}_m{m}.h5" for s, m in CFD_RUNS},
+    output:
+        csv_path=f"{RESULTS}/tables/table3.csv",
+        md_path=f"{RESULTS}/tables/table3.md",
+    params:
+        stage="table3_stage",
+        window=CFD["table_window"],
+    log:
+        f"{RESULTS}/logs/table3.log",
+    script:
+        "../scripts/stage.py"
+
+
+rule cfd_grid_convergence_table:
+    input:
+        production=f"{RESULTS}/cfd/ol_m{CFD['convergence']['multiple']}.h5",
+        **{f"grid{i}": f"{RESULTS}/cfd/convergence/grid{i}.h5"
+           for i in range(len(CFD["convergence"]["grids"]))},
+    output:
+        csv_path=f"{RESULTS}/tables/cfd_grid_convergence.csv",
+        md_path=f"{RESULTS}/tables/cfd_grid_convergence.md",
+    params:
+        stage="grid_convergence_stage",
+        window=CFD["table_window"],
+    log:
+        f"{RESULTS}/logs/cfd_grid_convergence.log",
+    script:
+        "../scripts/stage.py"
+
+
+CFD_FIGURES = {
+    "fig16": ("ol", 10000, f"{RESULTS}/linsim/lqe_{LQE_KIND}_N{N_PROD}.h5"),
+    "fig17": ("lqr", 10000, f"{RESULTS}/linsim/lqr_N{N_PROD}.h5"),
+    "fig18": ("lqg", 10000, f"{RESULTS}/linsim/lqg_N{N_PROD}.h5"),
+    "fig19": ("lqg", 5625, f"{RESULTS}/linsim/lqg_N{N_PROD}.h5"),
+}
+
+for _name, (_system, _m, _linear) in CFD_FIGURES.items():
+
+    rule:
+        name:
+            _name
+        input:
+            run=f"{RESULTS}/cfd/{_system}_m{_m}.h5",
+            linear=_linear,
+        output:
+            output_png=f"{RESULTS}/figures/{_name}.png",
+            output_pdf=f"{RESULTS}/figures/{_name}.pdf",
+        params:
+            stage="figure_stage",
+            figure=_name,
+        log:
+            f"{RESULTS}/logs/{_name}.log",
+        script:
+            "../scripts/stage.py"
