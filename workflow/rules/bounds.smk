@@ -15,6 +15,8 @@ rule open_loop_bound:
         mem_mb=1000,
     log:
         f"{RESULTS}/logs/open_loop_bound_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/open_loop_bound_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -33,5 +35,7 @@ rule lqr_bound:
         mem_mb=1000,
     log:
         f"{RESULTS}/logs/lqr_bound_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqr_bound_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

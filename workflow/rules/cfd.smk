@@ -52,6 +52,8 @@ rule cfd_run:
         mem_mb=2000,
     log:
         f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_{{system}}_m{{m}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -74,6 +76,8 @@ rule cfd_grid_study:
         mem_mb=4000,
     log:
         f"{RESULTS}/logs/cfd_grid{{i}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_grid{{i}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -83,13 +87,17 @@ rule table3:
         published=config["published"],
         **{f"{s}_m{m}": f"{RESULTS}/cfd/{s}_m{m}.h5" for s, m in CFD_RUNS},
     output:
-        csv_path=f"{RESULTS}/tables/table3.csv",
+        csv_path=report(
+            f"{RESULTS}/tables/table3.csv", caption="../report/table.rst", category="Tables"
+        ),
         md_path=f"{RESULTS}/tables/table3.md",
     params:
         stage="table3_stage",
         window=CFD["table_window"],
     log:
         f"{RESULTS}/logs/table3.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table3.tsv",
     script:
         "../scripts/stage.py"
 
@@ -100,13 +108,19 @@ rule cfd_grid_convergence_table:
         **{f"grid{i}": f"{RESULTS}/cfd/convergence/grid{i}.h5"
            for i in range(len(CFD["convergence"]["grids"]))},
     output:
-        csv_path=f"{RESULTS}/tables/cfd_grid_convergence.csv",
+        csv_path=report(
+            f"{RESULTS}/tables/cfd_grid_convergence.csv",
+            caption="../report/table.rst",
+            category="Tables",
+        ),
         md_path=f"{RESULTS}/tables/cfd_grid_convergence.md",
     params:
         stage="grid_convergence_stage",
         window=CFD["table_window"],
     log:
         f"{RESULTS}/logs/cfd_grid_convergence.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_grid_convergence.tsv",
     script:
         "../scripts/stage.py"
 
@@ -127,12 +141,18 @@ for _name, (_system, _m, _linear) in CFD_FIGURES.items():
             run=f"{RESULTS}/cfd/{_system}_m{_m}.h5",
             linear=_linear,
         output:
-            output_png=f"{RESULTS}/figures/{_name}.png",
+            output_png=report(
+                f"{RESULTS}/figures/{_name}.png",
+                caption=f"../report/{_name}.rst",
+                category="Figures",
+            ),
             output_pdf=f"{RESULTS}/figures/{_name}.pdf",
         params:
             stage="figure_stage",
             figure=_name,
         log:
             f"{RESULTS}/logs/{_name}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/{_name}.tsv",
         script:
             "../scripts/stage.py"

@@ -43,7 +43,7 @@ def all_targets():
     targets += figure_files(["fig16", "fig17", "fig18", "fig19"])
     tables = ("table1", "table2", "table3", "cfd_grid_convergence")
     targets += [f"{RESULTS}/tables/{t}.{ext}" for t in tables for ext in ("csv", "md")]
-    return targets
+    return targets + [f"{RESULTS}/tables/summary.md"]
 
 
 def lqg_initial_condition(wildcards):

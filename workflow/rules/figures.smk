@@ -31,12 +31,18 @@ for _name in FIGURES_LINEAR:
         input:
             **figure_rule_inputs(_name),
         output:
-            output_png=f"{RESULTS}/figures/{_name}.png",
+            output_png=report(
+                f"{RESULTS}/figures/{_name}.png",
+                caption=f"../report/{_name}.rst",
+                category="Figures",
+            ),
             output_pdf=f"{RESULTS}/figures/{_name}.pdf",
         params:
             stage="figure_stage",
             figure=_name,
         log:
             f"{RESULTS}/logs/{_name}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/{_name}.tsv",
         script:
             "../scripts/stage.py"

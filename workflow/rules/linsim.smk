@@ -14,6 +14,8 @@ rule linsim_open_loop:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/linsim_open_loop_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_open_loop_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -32,6 +34,8 @@ rule linsim_lqr:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/linsim_lqr_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqr_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -52,6 +56,8 @@ rule linsim_lqe:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/linsim_lqe_{{noise}}_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqe_{{noise}}_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -71,5 +77,7 @@ rule linsim_lqg:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/linsim_lqg_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqg_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

@@ -19,5 +19,7 @@ rule model:
         mem_mb=1000,
     log:
         f"{RESULTS}/logs/model_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/model_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

@@ -13,6 +13,8 @@ rule modes_open_loop:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/modes_open_loop_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/modes_open_loop_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -30,5 +32,7 @@ rule modes_lqr:
     threads: config["threads"]
     log:
         f"{RESULTS}/logs/modes_lqr_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/modes_lqr_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

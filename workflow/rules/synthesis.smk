@@ -15,6 +15,8 @@ rule lqr:
         mem_mb=2000,
     log:
         f"{RESULTS}/logs/lqr_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqr_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -33,6 +35,8 @@ rule lqr_sweep:
         mem_mb=2000,
     log:
         f"{RESULTS}/logs/lqr_sweep_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqr_sweep_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -54,5 +58,7 @@ rule lqe:
         mem_mb=2000,
     log:
         f"{RESULTS}/logs/lqe_{{noise}}_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqe_{{noise}}_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

@@ -9,12 +9,16 @@ rule table1:
         ol_sim=f"{RESULTS}/linsim/open_loop_N{N_PROD}.h5",
         lqr_sim=f"{RESULTS}/linsim/lqr_N{N_PROD}.h5",
     output:
-        csv_path=f"{RESULTS}/tables/table1.csv",
+        csv_path=report(
+            f"{RESULTS}/tables/table1.csv", caption="../report/table.rst", category="Tables"
+        ),
         md_path=f"{RESULTS}/tables/table1.md",
     params:
         stage="table1_stage",
     log:
         f"{RESULTS}/logs/table1.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table1.tsv",
     script:
         "../scripts/stage.py"
 
@@ -27,12 +31,33 @@ rule table2:
         lqe_sim=f"{RESULTS}/linsim/lqe_{LQE_KIND}_N{N_PROD}.h5",
         lqg_sim=f"{RESULTS}/linsim/lqg_N{N_PROD}.h5",
     output:
-        csv_path=f"{RESULTS}/tables/table2.csv",
+        csv_path=report(
+            f"{RESULTS}/tables/table2.csv", caption="../report/table.rst", category="Tables"
+        ),
         md_path=f"{RESULTS}/tables/table2.md",
     params:
         stage="table2_stage",
         estimate=config["lqe"].get("theta_est", "E_est"),
     log:
         f"{RESULTS}/logs/table2.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table2.tsv",
+    script:
+        "../scripts/stage.py"
+
+
+rule readme:
+    input:
+        **{name: f"{RESULTS}/tables/{name}.md"
+           for name in ("table1", "table2", "table3", "cfd_grid_convergence")},
+    output:
+        summary=f"{RESULTS}/tables/summary.md",
+    params:
+        stage="readme_stage",
+        readme="README.md",
+    log:
+        f"{RESULTS}/logs/readme.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/readme.tsv",
     script:
         "../scripts/stage.py"

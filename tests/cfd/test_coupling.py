@@ -1,0 +1,82 @@
+"""Coupling of the finite-volume mesh to the spectral model: IC, projection, measurements."""
+
+import numpy as np
+import pytest
+
+from poiseuille_control.bounds import closed_loop_bound
+from poiseuille_control.cfd import kinetic_energy, make_grid
+from poiseuille_control.cfd.coupling import (
+    EstimatorFeedback,
+    StateFeedback,
+    StateProjection,
+    initial_fields,
+    measured_outputs,
+)
+from poiseuille_control.energy import state_energy
+from poiseuille_control.model import FlowParameters, build_model
+from poiseuille_control.synthesis import lqe, lqr
+
+from ..conftest import paper_model
+
+
+@pytest.fixture(scope="module")
+def closed_loop_state():
+    """The LQR worst initial condition: non-zero wall velocities, E = 1."""
+    m = paper_model(24)
+    reg = lqr(m, 128.0)
+    return m, reg, closed_loop_bound(m, reg.K_complex).x_worst
+
+
+def test_initial_fields_energy_and_projection_recover_the_state(closed_loop_state):
+    m, _, x = closed_loop_state
+    grid = make_grid(96, 16, m.params.beta, stretching=2.0)
+    fields, scale = initial_fields(m, x, grid, 1e-6)
+    assert kinetic_energy(fields, grid) == pytest.approx(1e-6, rel=1e-12)
+    assert scale == pytest.approx(1e-3, rel=5e-3)  # E(x) = 1, mesh quadrature second order
+    projection = StateProjection(m, grid)
+    x_int = projection(fields, tuple(scale * x[m.layout.wall]))
+    x_paper = m.to_paper @ x_int
+    # at t = 0 (the sharpest near-wall field of the run) the two energies agree to 1 %
+    assert state_energy(m, x_paper) == pytest.approx(1e-6, rel=1e-2)
+    assert projection.energy(x_int) == pytest.approx(state_energy(m, x_paper), rel=1e-10)
+    np.testing.assert_allclose(x_paper[m.layout.wall], scale * x[m.layout.wall])
+
+
+def test_measured_shear_matches_the_model_output(closed_loop_state):
+    m, _, x = closed_loop_state
+    grid = make_grid(128, 16, m.params.beta, stretching=2.0)
+    fields, scale = initial_fields(m, x, grid, 1e-6)
+    y = measured_outputs(m, fields, grid)
+    np.testing.assert_allclose(y, scale * (m.C @ x), rtol=2e-2)
+
+
+def test_controller_state_round_trip(closed_loop_state):
+    m, reg, x = closed_loop_state
+    grid = make_grid(24, 8, m.params.beta, stretching=2.0)
+    fields, scale = initial_fields(m, x, grid, 1e-6)
+    est = lqe(m, 2**-6, "tuned-outer")
+    for controller in (
+        StateFeedback(m, grid, reg.K_complex, 0.1, scale * x[m.layout.wall]),
+        EstimatorFeedback(m, grid, est.L_complex, 0.1, scale * x[m.layout.wall], reg.K_complex),
+    ):
+        controller(0.0, fields)
+        state = controller.get_state()
+        wall_next = controller(0.1, fields)
+        controller.set_state(state)
+        assert controller(0.1, fields) == wall_next
+        assert set(controller.record(0.1, fields)) >= {"E_states"}
+
+
+def test_open_loop_estimator_keeps_the_walls_still(closed_loop_state):
+    m, _, x = closed_loop_state
+    grid = make_grid(24, 8, m.params.beta)
+    fields, _ = initial_fields(m, x, grid, 1e-6)
+    est = EstimatorFeedback(m, grid, lqe(m, 2**-6, "tuned-outer").L_complex, 0.1, np.zeros(2))
+    assert est(0.0, fields) == (0j, 0j)
+    assert np.any(est.x_hat != 0)
+
+
+def test_streamwise_varying_models_are_rejected():
+    m = build_model(FlowParameters(1.0, 2.0, 1000.0, 12))
+    with pytest.raises(ValueError, match="alpha must be 0"):
+        StateProjection(m, make_grid(16, 8, 2.0))

@@ -1,0 +1,96 @@
+"""Exact linear simulations (section 6.4) and the LQE/LQG loop (eq. 12, 17, 18)."""
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from poiseuille_control.bounds import closed_loop_bound, open_loop_bound
+from poiseuille_control.energy import state_energy
+from poiseuille_control.linsim import (
+    peak,
+    propagate,
+    simulate_estimator,
+    simulate_open_loop,
+    simulate_state_feedback,
+)
+from poiseuille_control.synthesis import lqe, lqr
+
+from .conftest import paper_model
+
+
+def test_propagate_is_exact():
+    states = propagate(np.array([[-1.0]]), np.array([2.0]), 0.5, 8)
+    np.testing.assert_allclose(states[:, 0], 2 * np.exp(-0.5 * np.arange(9)), rtol=1e-14)
+    with pytest.raises(ValueError, match="dt"):
+        propagate(np.eye(1), np.ones(1), 0.0, 3)
+
+
+def test_open_loop_simulation_peaks_at_the_bound(published):
+    m = paper_model(30)
+    b = open_loop_bound(m)
+    sim = simulate_open_loop(m, b.x_worst, 0.5, 1000.0)
+    assert sim["E"][0] == pytest.approx(1.0, rel=1e-10)
+    value, time = peak(sim["t"], sim["E"])
+    assert value == pytest.approx(b.theta, rel=1e-6)
+    assert abs(time - b.t_max) <= 0.5
+    assert value == pytest.approx(published["table1"]["linear_simulation"]["ol"], rel=1e-4)
+
+
+@pytest.fixture(scope="module")
+def lqr_run():
+    m = paper_model(30)
+    reg = lqr(m, 128.0)
+    b = closed_loop_bound(m, reg.K_complex)
+    return m, reg, b, simulate_state_feedback(m, reg.K_complex, b.x_worst, 0.5, 1000.0)
+
+
+def test_state_feedback_simulation(lqr_run, published):
+    m, reg, b, sim = lqr_run
+    assert sim["E"][0] == pytest.approx(1.0, rel=1e-10)
+    assert peak(sim["t"], sim["E"])[0] == pytest.approx(b.theta, rel=1e-6)
+    # the wall velocity is the integral of the control, the fluid transpired that of the velocity
+    t = sim["t"]
+    dv = np.gradient(sim["wall_velocity"][:, 0], t)
+    np.testing.assert_allclose(dv[5:-5], sim["control"][5:-5, 0], rtol=2e-2, atol=1e-3)
+    depth = np.concatenate([[0], np.cumsum(0.5 * np.diff(t) * (sim["wall_velocity"][1:, 0]
+                                                             + sim["wall_velocity"][:-1, 0]))])
+    np.testing.assert_allclose(sim["transpired"][:, 0], depth, rtol=1e-3, atol=1e-2)
+    # fig. 10: the upper-wall velocity peaks at about 1.75 for unit initial energy
+    peak_velocity = np.abs(sim["wall_velocity"][:, 0]).max()
+    assert peak_velocity == pytest.approx(published["text"]["lqr_upper_wall_velocity_peak"],
+                                          rel=0.01)
+
+
+def test_fluid_transpired_against_the_paper(lqr_run, published):
+    """Fig. 11: the paper's peak is about 515 half-heights; measured 477 (-7 %), see README."""
+    peak_depth = np.abs(lqr_run[3]["transpired"][:, 0]).max()
+    assert peak_depth == pytest.approx(published["text"]["lqr_fluid_transpired_peak"], rel=0.1)
+
+
+@pytest.mark.parametrize("with_regulator", [False, True], ids=["open-loop", "lqg"])
+def test_estimator_error_obeys_the_separation_principle(with_regulator):
+    """E_error(t) from the coupled run equals the error dynamics A - LC alone (eq. 18)."""
+    m = paper_model(24)
+    est = lqe(m, 2**-6, "tuned-outer")
+    K = lqr(m, 128.0).K_complex if with_regulator else None
+    x0 = open_loop_bound(m).x_worst
+    sim = simulate_estimator(m, est.L_complex, x0, 0.5, 200.0, K)
+    assert sim["E_est"][0] == 0.0 and sim["E_error"][0] == pytest.approx(sim["E"][0])
+    A_err = m.A - est.L_complex @ m.C
+    for k in (10, 100, 400):
+        e = sla.expm(A_err * sim["t"][k]) @ x0
+        assert sim["E_error"][k] == pytest.approx(state_energy(m, e), rel=1e-6)
+
+
+def test_lqg_estimated_energy_of_table2(published):
+    """Table 2, 'LQE θ_Est in LQG' 729.30: measured as the peak of E_est (N = 50), to 1 %.
+
+    The LQG plant peak itself comes out 904.6 against 937.00 (-3.5 %, README): checked to 5 %.
+    """
+    m = paper_model(50)
+    reg = lqr(m, 128.0)
+    x0 = closed_loop_bound(m, reg.K_complex).x_worst
+    est = lqe(m, published["weights"]["s"], "tuned-outer")
+    sim = simulate_estimator(m, est.L_complex, x0, 0.5, 1000.0, reg.K_complex)
+    assert sim["E_est"].max() == pytest.approx(published["table2"]["lqg_lqe_theta_est"], rel=0.01)
+    assert sim["E"].max() == pytest.approx(published["table2"]["lqg_theta"], rel=0.05)
