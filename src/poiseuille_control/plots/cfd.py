@@ -20,7 +20,8 @@ def _nonlinear_vs_linear(name: str, data: dict, stem, states: bool = False) -> N
     if "E_est" in linear:
         ax.plot(linear["t"], E_start * linear["E_est"], "C1--", label="linear estimated E_est")
     if str(run["attrs"].get("status")) == "unstable":
-        ax.axvline(float(run["t"][-1]), color="r", lw=1, label="unstable: run stopped")
+        ax.axvline(float(run["t"][-1]), color="0.4", ls=":", lw=1,
+                   label="unstable: run stopped")
     ax.set_yscale("log")
     finite = run["E_mesh"][np.isfinite(run["E_mesh"])]
     ax.set_ylim(bottom=max(finite.min() * 0.1, 1e-14))

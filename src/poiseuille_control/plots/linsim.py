@@ -10,6 +10,7 @@ from .common import save, titled_figure
 
 def _energy_axes(ax, ylabel: str = "transient energy E") -> None:
     ax.set_yscale("log")
+    ax.set_ylim(bottom=1e-2)  # estimates start from zero; the plant from E(0) = 1
     ax.set_xlabel("t")
     ax.set_ylabel(ylabel)
     ax.grid(True, which="both", alpha=0.3)
