@@ -3,7 +3,8 @@ case:
   alpha: 0.0
   beta: 2.044
   reynolds: 5000.0
-outputs: streamwise          # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
+outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
+shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
 threads: 1                   # BLAS threads per job (multi-threaded OpenBLAS is slower here)
 published: ../shared/paper/published.yaml
 
@@ -25,6 +26,8 @@ lqe:
   s: 0.015625                # 2^-6, section 6.2
   process_noise: tuned-outer # eq. 16 read literally (see docs/lqe_readings.md)
   compare_with: uniform      # figure 13
+  s_sweep: [0.0009765625, 0.00390625, 0.015625, 0.0625, 0.25, 1.0, 4.0]   # 2^-10..2^2, 4x apart
+  N_sweep: [30, 50, 70, 100]   # theta_Est and slowest pole vs s (section 6.2)
 
 lqg:
   initial_condition: lqr     # X_worst of A - BK (lqr) or of the open loop (open_loop)

@@ -3,7 +3,8 @@ case:
   alpha: 0.0
   beta: 2.044
   reynolds: 5000.0
-outputs: streamwise
+outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
+shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
 threads: 1
 published: ../shared/paper/published.yaml
 
@@ -24,7 +25,9 @@ lqr:
 lqe:
   s: 0.015625
   process_noise: tuned-outer
-  compare_with: uniform
+  compare_with: uniform      # figure 13
+  s_sweep: [0.00390625, 0.015625, 0.0625]
+  N_sweep: [16, 24]
 
 lqg:
   initial_condition: lqr

@@ -26,7 +26,7 @@ definitions:
       ny: {type: integer, minimum: 8}
       nz: {type: integer, minimum: 4}
       stretching: {type: number, minimum: 0}
-required: [case, outputs, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
+required: [case, outputs, shear_stress, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
 properties:
   case:
     type: object
@@ -38,6 +38,8 @@ properties:
       reynolds: {$ref: "#/definitions/positive"}
   outputs:
     enum: [streamwise, spanwise, both]
+  shear_stress:
+    type: boolean
   threads:
     type: integer
     minimum: 1
@@ -72,9 +74,15 @@ properties:
   lqe:
     type: object
     additionalProperties: false
-    required: [s, process_noise, compare_with]
+    required: [s, process_noise, compare_with, s_sweep, N_sweep]
     properties:
       s: {$ref: "#/definitions/positive"}
+      s_sweep:
+        type: array
+        items: {$ref: "#/definitions/positive"}
+        minItems: 1
+      N_sweep: {$ref: "#/definitions/N_list"}
+      theta_est: {enum: [E_est, E_error]}
       process_noise: {enum: [tuned, tuned-outer, uniform]}
       compare_with: {enum: [tuned, tuned-outer, uniform]}
   lqg:

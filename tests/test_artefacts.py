@@ -48,3 +48,13 @@ def test_model_round_trip(tmp_path):
     data, attrs = read_h5(tmp_path / "m.h5")
     np.testing.assert_array_equal(data["Q"], energy_matrix(m))
     assert attrs["beta"] == 2.044 and attrs["N"] == 16
+
+
+def test_model_round_trip_keeps_the_output_definition(tmp_path):
+    from poiseuille_control.model import FlowParameters, build_model
+
+    m = build_model(FlowParameters(0.0, 2.0, 100.0, 12), outputs="both", shear_stress=True)
+    save_model(tmp_path / "m.h5", m)
+    loaded = load_model(tmp_path / "m.h5")
+    assert loaded.outputs == "both" and loaded.shear_stress
+    np.testing.assert_array_equal(loaded.C, m.C)

@@ -82,15 +82,20 @@ def test_estimator_error_obeys_the_separation_principle(with_regulator):
         assert sim["E_error"][k] == pytest.approx(state_energy(m, e), rel=1e-6)
 
 
-def test_lqg_estimated_energy_of_table2(published):
-    """Table 2, 'LQE θ_Est in LQG' 729.30: measured as the peak of E_est (N = 50), to 1 %.
+def test_estimator_entries_of_table2(published):
+    """Table 2 estimator entries with the reading of docs/lqe_readings.md (N = 50, which is
+    converged to 0.1 %): both wall shear stresses measured, eq. 16 literal, theta_Est the
+    peak estimated energy.  Measured -0.9 %, -0.02 % and -4.0 % (README); checked to 2 %,
+    1 % and 5 %."""
+    from poiseuille_control.model import FlowParameters, build_model
 
-    The LQG plant peak itself comes out 904.6 against 937.00 (-3.5 %, README): checked to 5 %.
-    """
-    m = paper_model(50)
-    reg = lqr(m, 128.0)
-    x0 = closed_loop_bound(m, reg.K_complex).x_worst
+    m = build_model(FlowParameters(0.0, 2.044, 5000.0, 50), outputs="both", shear_stress=True)
+    reg = lqr(m, published["weights"]["r"])
     est = lqe(m, published["weights"]["s"], "tuned-outer")
-    sim = simulate_estimator(m, est.L_complex, x0, 0.5, 1000.0, reg.K_complex)
-    assert sim["E_est"].max() == pytest.approx(published["table2"]["lqg_lqe_theta_est"], rel=0.01)
-    assert sim["E"].max() == pytest.approx(published["table2"]["lqg_theta"], rel=0.05)
+    ol = simulate_estimator(m, est.L_complex, open_loop_bound(m).x_worst, 0.5, 1000.0)
+    x0 = closed_loop_bound(m, reg.K_complex).x_worst
+    lqg = simulate_estimator(m, est.L_complex, x0, 0.5, 1000.0, reg.K_complex)
+    table2 = published["table2"]
+    assert ol["E_est"].max() == pytest.approx(table2["ol_lqe_theta_est"], rel=0.02)
+    assert lqg["E"].max() == pytest.approx(table2["lqg_theta"], rel=0.01)
+    assert lqg["E_est"].max() == pytest.approx(table2["lqg_lqe_theta_est"], rel=0.05)

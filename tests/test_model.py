@@ -83,6 +83,14 @@ def test_orr_sommerfeld_and_squire_equations_hold_at_collocation_points(alpha, b
     np.testing.assert_allclose(fdot["eta"], rhs, rtol=1e-9, atol=1e-9 * np.abs(rhs).max())
 
 
+def test_shear_stress_outputs_are_the_rates_over_R():
+    params = FlowParameters(0.0, 2.0, 1000.0, 16)
+    rates = build_model(params, outputs="both")
+    stresses = build_model(params, outputs="both", shear_stress=True)
+    np.testing.assert_allclose(stresses.C, rates.C / 1000.0)
+    np.testing.assert_array_equal(stresses.A, rates.A)
+
+
 def test_outputs_are_wall_shear_of_the_beta_mode():
     alpha, beta = 0.5, 2.0
     m = build_model(FlowParameters(alpha, beta, 1000.0, 20), outputs="both")

@@ -6,12 +6,16 @@ Runs on a temporary copy of the workflow (Snakefile, workflow/, config/) beside 
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import h5py
 import pytest
 import yaml
 
@@ -97,6 +101,54 @@ def test_changing_the_reynolds_number_rebuilds_the_models(finished):
     config = with_config(finished, lambda c: c["case"].__setitem__("reynolds", 4000.0))
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["model"] == len({12, 16, 24})
+
+
+def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
+    config = with_config(finished, lambda c: c["cfd"]["grid"].__setitem__("ny", 28))
+    rules = planned_rules(snakemake(finished, "-n", config=config))
+    assert rules["cfd_run"] == 8
+    allowed = {"cfd_run", "table3", "cfd_grid_convergence_table", "fig16", "fig17", "fig18",
+               "fig19", "readme", "all"}
+    assert set(rules) <= allowed, set(rules) - allowed
+
+
+def test_report_has_every_figure_with_its_caption(finished):
+    result = snakemake(finished, "--report", "results/report.html")
+    assert result.returncode == 0, result.stderr[-3000:]
+    html = (finished / "results/report.html").read_text(errors="replace")
+    captions = ("Open-Loop Synchronic Transient Energy Bound", "LQG Transient Energy E vs Time")
+    for caption in captions:
+        assert caption in html
+
+
+def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_path):
+    work = copy_workflow(tmp_path)
+    target = "results/cfd/lqr_m1.h5"
+    checkpoint = work / f"{target}.partial.h5.checkpoint.h5"
+    long = with_config(work, lambda c: c["cfd"].update(t_end=1e5, checkpoint_every=200))
+    proc = subprocess.Popen(
+        [str(SNAKEMAKE), target, "--cores", "1", "--configfile", long], cwd=work,
+        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 300
+    while not checkpoint.exists():
+        assert proc.poll() is None and time.time() < deadline, "no checkpoint was written"
+        time.sleep(0.2)
+    time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)  # the worst case: no clean-up at all
+    proc.wait()
+    assert not (work / target).exists()
+    with h5py.File(checkpoint) as f:
+        t_resume = int(f.attrs["step"]) * float(f.attrs["dt"])
+    t_end = t_resume + 2.0
+    short = with_config(work, lambda c: c["cfd"].update(t_end=t_end, checkpoint_every=200))
+    assert snakemake(work, "--unlock", config=short).returncode == 0
+    result = snakemake(work, "--rerun-incomplete", target, config=short)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "resuming" in (work / "results/logs/cfd_lqr_m1.log").read_text()
+    data, attrs = read_h5(work / target)
+    assert data["t"][0] == 0.0 and data["t"][-1] == pytest.approx(t_end)
+    assert attrs["status"] == "completed" and not checkpoint.exists()
 
 
 def test_single_target_builds_only_what_table1_needs(tmp_path):

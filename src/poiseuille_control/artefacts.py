@@ -128,7 +128,9 @@ def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] |
         "collocation_points_v": model.collocation_points["v"],
         "collocation_points_eta": model.collocation_points["eta"],
     }
-    params = asdict(model.params) | {"outputs": model.outputs} | dict(extra_params or {})
+    params = asdict(model.params) | {"outputs": model.outputs,
+                                     "shear_stress": bool(model.shear_stress)}
+    params |= dict(extra_params or {})
     write_h5(path, datasets, params)
 
 
@@ -146,4 +148,5 @@ def load_model(path: str | os.PathLike):
         orr_sommerfeld_points=data["orr_sommerfeld_points"],
         squire_points=data["squire_points"],
         outputs=str(attrs["outputs"]),
+        shear_stress=bool(attrs.get("shear_stress", False)),
     )

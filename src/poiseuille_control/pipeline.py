@@ -40,9 +40,10 @@ def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
 
 
 def model_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
-                outputs: str = "streamwise") -> None:
+                outputs: str = "streamwise", shear_stress: bool = False) -> None:
     """Model build (section 3): A, B, C, Q, T_cp of one discretisation."""
-    save_model(output, build_model(FlowParameters(alpha, beta, reynolds, int(N)), outputs))
+    params = FlowParameters(alpha, beta, reynolds, int(N))
+    save_model(output, build_model(params, outputs, shear_stress=bool(shear_stress)))
 
 
 def open_loop_bound_stage(model_path: str, output: str, v_max: float = 1e-4) -> None:
@@ -323,3 +324,24 @@ def readme_stage(summary: str, readme: str, **tables: str) -> None:
         tmp = readme_path.with_name(f".{readme_path.name}.tmp")
         tmp.write_text(f"{head}{README_START}\n{body}{README_END}{tail}")
         os.replace(tmp, readme_path)
+
+
+def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Sequence[float],
+                    kinds: Sequence[str], dt: float, t_end: float) -> None:
+    """theta_Est and the slowest estimator pole against s for each process-noise kind
+    (section 6.2: the choice of s = 2^-6 and of the tuned over the uniform estimator)."""
+    model = load_model(model_path)
+    x0 = read_h5(bound_path)[0]["x_worst"]
+    data: dict[str, list] = {}
+    for kind in kinds:
+        for s in s_values:
+            est = lqe(model, float(s), kind)
+            sim = simulate_estimator(model, est.L_complex, x0, dt, t_end)
+            poles = np.linalg.eigvals(model.A - est.L_complex @ model.C)
+            for key, value in (("theta_est", sim["E_est"].max()),
+                               ("theta_error", sim["E_error"].max()),
+                               ("slowest_pole", poles.real.max()),
+                               ("residual", est.riccati.residual)):
+                data.setdefault(f"{kind}/{key}", []).append(value)
+    data["s"] = list(map(float, s_values))
+    write_h5(output, data, {"N": model.params.N, "kinds": json.dumps(list(kinds))})

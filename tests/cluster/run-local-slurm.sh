@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Run part of the workflow through a throw-away one-node SLURM cluster with profiles/slurm.
 #
-#   sudo tests/cluster/run-local-slurm.sh          # Debian/Ubuntu, as root; prints PASS or FAIL
+#   sudo tests/cluster/run-local-slurm.sh           # Debian/Ubuntu, as root; prints PASS or FAIL
+#   sudo tests/cluster/run-local-slurm.sh all       # the whole quick workflow instead
+#   sudo tests/cluster/run-local-slurm.sh TARGET... # or these targets
 #
 # Installs slurm-wlm and munge with apt if missing, then starts a private munged, slurmctld
 # and slurmd (own config, key, socket, ports, state under $SCRATCH; no accounting, as on many
@@ -19,9 +21,16 @@ PROFILE=$REPO/profiles/slurm
 CLUSTER=$SCRATCH/cluster          # slurm.conf, munge key/socket, daemon state and logs
 RUN=$SCRATCH/run                  # RUN/main = workflow copy, RUN/shared -> ../shared
 PIDS=$CLUSTER/pids                # "name pid" per daemon this script started
-TARGETS=(results/models/N24.h5 results/synthesis/lqr_N24.h5 results/cfd/lqr_m1.h5
-         results/figures/fig02.png results/figures/fig03.png)
-export SLURM_CONF=$CLUSTER/slurm.conf   # every SLURM command (and job) uses our cluster only
+DEFAULT_TARGETS=(results/models/N24.h5 results/synthesis/lqr_N24.h5 results/cfd/lqr_m1.h5
+                 results/figures/fig02.png results/figures/fig03.png)
+TARGETS=("${@:-${DEFAULT_TARGETS[@]}}")
+# Our slurm.conf lives in $CLUSTER, but it must also be the default /etc/slurm/slurm.conf:
+# the slurm-jobstep plugin removes every SLURM_* variable, SLURM_CONF included, from the
+# environment of the `srun` it starts inside each job, and srun then finds no config.
+# A pre-existing /etc/slurm/slurm.conf is moved aside and put back at exit.
+export SLURM_CONF=$CLUSTER/slurm.conf
+ETC_CONF=/etc/slurm/slurm.conf
+ETC_BACKUP=$SCRATCH/etc-slurm.conf.orig
 export PATH=$VENV_BIN:$PATH             # job steps find the venv's python/snakemake
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
@@ -50,9 +59,14 @@ stop_daemons() {
     done
     rm -f "$PIDS"
 }
+restore_etc_conf() {
+    if [[ -L $ETC_CONF && $(readlink "$ETC_CONF") == "$SLURM_CONF" ]]; then rm -f "$ETC_CONF"; fi
+    if [[ -e $ETC_BACKUP && ! -e $ETC_CONF ]]; then mv "$ETC_BACKUP" "$ETC_CONF"; fi
+}
 finish() {
     local rc=$?
     stop_daemons
+    restore_etc_conf
     [[ $STATUS == PASS && $rc -eq 0 ]] || { STATUS=FAIL; [[ $rc -ne 0 ]] || rc=1; }
     say "$STATUS (${SECONDS}s; logs in $CLUSTER/log, workflow copy in $RUN/main)"
     exit "$rc"
@@ -133,6 +147,14 @@ $NODE NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=debug Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 EOF
 
+mkdir -p /etc/slurm
+restore_etc_conf   # an earlier run killed before its EXIT trap
+if [[ -e $ETC_CONF || -L $ETC_CONF ]]; then
+    say "moving the existing $ETC_CONF aside to $ETC_BACKUP until exit"
+    mv "$ETC_CONF" "$ETC_BACKUP"
+fi
+ln -s "$SLURM_CONF" "$ETC_CONF"
+
 # --- 3. daemons --------------------------------------------------------------------------
 say "starting munged, slurmctld, slurmd ($HOST: ${NODE#NodeName=$HOST })"
 dd if=/dev/urandom of="$CLUSTER/munge/munge.key" bs=1024 count=1 status=none
@@ -187,18 +209,27 @@ fi
 say "snakemake done: $(grep -Eo '[0-9]+ of [0-9]+ steps \(100%\) done' "$RUN/snakemake.log" | tail -1)"
 
 # --- 5. checks -------------------------------------------------------------------------------
-"$VENV_BIN/python" - "${TARGETS[@]}" <<'EOF'
+CHECK=("${TARGETS[@]}")
+[[ ${TARGETS[*]} != all ]] || mapfile -t CHECK < <(find results -type f \( -name '*.h5' \
+    -o -name '*.png' -o -name '*.csv' \) | sort)
+"$VENV_BIN/python" - "${CHECK[@]}" <<'EOF'
 import sys
 from pathlib import Path
 import h5py
-for path in map(Path, sys.argv[1:]):
+paths = [Path(p) for p in sys.argv[1:]]
+assert paths, "no outputs"
+for path in paths:
     assert path.stat().st_size > 0, f"{path} is empty"
     if path.suffix == ".h5":
         with h5py.File(path, "r") as f:
             assert len(f.keys()) + len(f.attrs) > 0, f"{path}: empty HDF5 file"
-            print(f"  {path}: HDF5 ok ({', '.join(sorted(f.keys()))[:70]})")
+            what = f"HDF5 ok ({', '.join(sorted(f.keys()))[:60]})"
     else:
-        print(f"  {path}: {path.stat().st_size} bytes")
+        what = f"{path.stat().st_size} bytes"
+    if len(paths) <= 10:
+        print(f"  {path}: {what}")
+n_h5 = sum(p.suffix == ".h5" for p in paths)
+print(f"  {len(paths)} outputs present, {n_h5} of them open as HDF5")
 EOF
 
 RUN_ID=$(cat "$RUN/run_id")
@@ -206,7 +237,7 @@ RUN_ID=$(cat "$RUN/run_id")
 if sacct -n >/dev/null 2>&1; then say "note: sacct works here (unexpected without slurmdbd)"
 else say "sacct unavailable as expected ($(sacct -n 2>&1 | head -1))"; fi
 # slurmctld still knows the finished jobs (MinJobAge) under the run ID as job name.
-mapfile -t JOBS < <(squeue --states=all -h --name="$RUN_ID" -o '%i|%T|%k')
+mapfile -t JOBS < <(squeue --states=all -h --name="$RUN_ID" -o '%i|%T|%k|%C cpu|%m|%l')
 [[ ${#JOBS[@]} -gt 0 ]] || die "squeue knows no job named $RUN_ID"
 printf '  slurm job %s\n' "${JOBS[@]}"
 N_SUBMITTED=$(grep -cE 'has been submitted with SLURM jobid|Submitted array job' "$RUN/snakemake.log" || true)
@@ -215,13 +246,14 @@ N_DONE=$(printf '%s\n' "${JOBS[@]}" | grep -c '|COMPLETED|' || true)
 [[ $N_DONE -eq $N_SUBMITTED ]] || die "$N_SUBMITTED submissions in the log, $N_DONE jobs in squeue"
 N_LOGS=$(find .snakemake/slurm_logs -name '*.log' -type f | wc -l)
 [[ $N_LOGS -eq $N_DONE ]] || die "$N_LOGS SLURM job logs for $N_DONE jobs"
+[[ ${TARGETS[*]} == "${DEFAULT_TARGETS[*]}" || ${TARGETS[*]} == all ]] || {
+    say "$N_DONE SLURM jobs COMPLETED"; STATUS=PASS; exit 0; }
 for rule in model lqr cfd_run; do
     compgen -G ".snakemake/slurm_logs/rule_$rule/*/*.log" >/dev/null \
         || die "no SLURM log for rule $rule"
 done
-compgen -G ".snakemake/slurm_logs/group_report_linear/*.log" >/dev/null \
-    || compgen -G ".snakemake/slurm_logs/group_report_linear/*/*.log" >/dev/null \
-    || die "figures were not submitted as one report_linear group job"
+compgen -G ".snakemake/slurm_logs/group_report_linear*/*.log" >/dev/null \
+    || die "the figures were not submitted as one report_linear group job"
 grep -q 'Finished job' .snakemake/slurm_logs/rule_cfd_run/*/*.log \
     || die "the cfd_run job log does not show Snakemake finishing the job"
 say "$N_DONE SLURM jobs COMPLETED, $N_LOGS job logs in $RUN/main/.snakemake/slurm_logs"

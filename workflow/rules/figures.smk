@@ -19,11 +19,13 @@ def figure_rule_inputs(name):
         "fig13": {kind: f"{linsim}/lqe_{kind}_N{N_PROD}.h5" for kind in LQE_KINDS},
         "fig14": {f"N{n}": f"{linsim}/lqe_{LQE_KIND}_N{n}.h5" for n in config["N"]["lqe_linear"]},
         "fig15": {"lqg": f"{linsim}/lqg_N{N_PROD}.h5"},
+        "fig_lqe_sweep": {f"N{n}": f"{RESULTS}/synthesis/lqe_sweep_N{n}.h5"
+                      for n in config["lqe"]["N_sweep"]},
     }
     return table[name]
 
 
-for _name in FIGURES_LINEAR:
+for _name in FIGURES_LINEAR + ["fig_lqe_sweep"]:
 
     rule:
         name:

@@ -12,6 +12,7 @@ rule model:
         beta=CASE["beta"],
         reynolds=CASE["reynolds"],
         outputs=config["outputs"],
+        shear_stress=config["shear_stress"],
         N=lambda wc: int(wc.N),
     threads: config["threads"]
     resources:

@@ -62,3 +62,27 @@ rule lqe:
         f"{RESULTS}/benchmarks/lqe_{{noise}}_N{{N}}.tsv",
     script:
         "../scripts/stage.py"
+
+
+rule lqe_sweep:
+    input:
+        model_path=f"{RESULTS}/models/N{{N}}.h5",
+        bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
+    output:
+        output=f"{RESULTS}/synthesis/lqe_sweep_N{{N}}.h5",
+    params:
+        stage="lqe_sweep_stage",
+        s_values=config["lqe"]["s_sweep"],
+        kinds=LQE_KINDS,
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    threads: config["threads"]
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/lqe_sweep_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqe_sweep_N{{N}}.tsv"
+    script:
+        "../scripts/stage.py"

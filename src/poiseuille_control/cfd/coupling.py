@@ -84,12 +84,16 @@ class StateProjection:
 
 
 def measured_outputs(model: PlantModel, fields: Fields, grid: Grid) -> NDArray:
-    """Wall shear measurements Y of the model's output definition, from the mesh."""
+    """Wall shear measurements Y of the model's output definition, from the mesh.
+
+    Shear rates du/dy, dw/dy, or the stresses (1/R) d/dy when the model measures stresses.
+    """
     shear = wall_shear(fields, grid)
     stream = [shear["dudy_upper"], shear["dudy_lower"]]
     span = [shear["dwdy_upper"], shear["dwdy_lower"]]
-    chosen = {"streamwise": stream, "spanwise": span, "both": stream + span}[model.outputs]
-    return np.asarray(chosen)
+    outputs = {"streamwise": stream, "spanwise": span, "both": stream + span}
+    chosen = np.asarray(outputs[model.outputs])
+    return chosen / model.params.reynolds if model.shear_stress else chosen
 
 
 class _WallIntegrator:

@@ -29,6 +29,7 @@ _LOCATIONS = {
     "fig17": ("cfd", "figure17"),
     "fig18": ("cfd", "figure18"),
     "fig19": ("cfd", "figure19"),
+    "fig_lqe_sweep": ("bounds", "figure_lqe_sweep"),
 }
 
 

@@ -38,3 +38,27 @@ def figure2(data: dict, stem) -> None:
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     save(fig, stem)
+
+
+def figure_lqe_sweep(data: dict, stem) -> None:
+    """Beyond the paper: theta_Est and the slowest estimator pole against s, several N."""
+    import json
+
+    from .common import plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(8.0, 7.5), sharex=True)
+    fig.suptitle("LQE estimated energy bound θ_Est (peak E_est from X_worst, zero initial "
+                 "estimates) and slowest estimator pole vs s", fontsize=10)
+    for N, d in _by_N(data):
+        for kind, style in zip(json.loads(d["attrs"]["kinds"]), ("-", "--"), strict=False):
+            axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3,
+                           label=f"{kind}, N = {N}")
+            axes[1].semilogx(d["s"], d[f"{kind}/slowest_pole"], style, marker="o", ms=3,
+                             label=f"{kind}, N = {N}")
+    axes[0].set_ylabel("θ_Est")
+    axes[1].set_ylabel("max Re λ(A − LC)")
+    axes[1].set_xlabel("measurement noise weight s")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    save(fig, stem)
