@@ -18,7 +18,8 @@ from pathlib import Path
 STAGES = [
     ("model", "model build"), ("open_loop_bound", "open-loop bound"),
     ("lqr_sweep", "LQR r sweep (fig. 1)"), ("lqr_bound", "closed-loop bound"), ("lqr", "LQR"),
-    ("lqe", "LQE"), ("modes", "modal analysis"), ("linsim", "linear simulations"),
+    ("lqe_sweep", "LQE s sweep"), ("lqe", "LQE"), ("modes", "modal analysis"),
+    ("linsim", "linear simulations"), ("cfd_grid_convergence", "tables"),
     ("cfd_grid", "CFD grid study"), ("cfd", "CFD runs"), ("fig", "figures"),
     ("table", "tables"), ("readme", "README tables"),
 ]

@@ -42,7 +42,7 @@ modes:
 cfd:                         # non-linear finite-volume runs (section 6.7, Table 3)
   grid: {ny: 96, nz: 32, stretching: 2.0}
   dt: 0.05
-  t_end: 1000.0
+  t_end: 2000.0              # beyond the paper's figures (t <= 1000): see README, LQG 10^4 E_0
   table_window: 600.0        # Table 3: max over t < 600
   sample_every: 10
   checkpoint_every: 2000
@@ -53,6 +53,7 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
     lqg: [1, 5625, 10000]
   convergence:               # grid study of the OL 10^4 E_0 run (with the production grid)
     multiple: 10000
+    t_end: 600.0             # the table's window
     grids:
       - {ny: 48, nz: 16, stretching: 2.0}
       - {ny: 64, nz: 24, stretching: 2.0}

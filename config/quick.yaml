@@ -53,5 +53,6 @@ cfd:
     lqg: [1, 5625, 10000]
   convergence:
     multiple: 10000
+    t_end: 300.0
     grids:
       - {ny: 16, nz: 8, stretching: 2.0}

@@ -127,9 +127,10 @@ properties:
       convergence:
         type: object
         additionalProperties: false
-        required: [multiple, grids]
+        required: [multiple, t_end, grids]
         properties:
           multiple: {$ref: "#/definitions/positive"}
+          t_end: {$ref: "#/definitions/positive"}
           grids:
             type: array
             items: {$ref: "#/definitions/grid"}

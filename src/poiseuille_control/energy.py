@@ -79,3 +79,10 @@ def reference_energy(model: PlantModel, x_worst: NDArray, v_max: float = 1e-4) -
     """E_0: the energy of ``x_worst`` scaled so that max v = ``v_max`` (paper: 1e-4)."""
     scale = v_max / max_wall_normal_velocity(model, x_worst)
     return float(scale**2 * state_energy(model, x_worst))
+
+
+def base_flow_energy() -> float:
+    """Kinetic energy density of the laminar flow U = 1 - y^2 in the normalisation of eq. 9
+    used for Q: (1/V) int U^2/2 dvol = (1/4) int_{-1}^{1} (1 - y^2)^2 dy = 4/15."""
+    nodes, weights = leggauss(4)
+    return float(weights @ (1.0 - nodes**2) ** 2 / 4.0)

@@ -309,7 +309,7 @@ def readme_stage(summary: str, readme: str, **tables: str) -> None:
     """Concatenate the Markdown tables into ``summary`` and between the README markers."""
     import os
 
-    body = "\n".join(Path(path).read_text() for _, path in sorted(tables.items()))
+    body = "\n".join(Path(path).read_text() for path in tables.values())
     for path, text in ((summary, body),):
         tmp = f"{path}.tmp"
         Path(tmp).write_text(text)
@@ -345,3 +345,12 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
                 data.setdefault(f"{kind}/{key}", []).append(value)
     data["s"] = list(map(float, s_values))
     write_h5(output, data, {"N": model.params.N, "kinds": json.dumps(list(kinds))})
+
+
+def text_table_stage(published: str, csv_path: str, md_path: str, window: float,
+                     **artefacts: str) -> None:
+    """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals)."""
+    from .tables import text_rows, text_values, write_table
+
+    rows = text_rows(_published(published), text_values(artefacts, window))
+    write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics")

@@ -56,8 +56,8 @@ def to_markdown(rows: list[dict], title: str) -> str:
     for row in rows:
         rel = row["rel_error"]
         rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
-        lines.append(f"| `{row['quantity']}` | {row['paper']:.6g} | {row['reproduced']:.6g} "
-                     f"| {rel_text} |")
+        paper = "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}"
+        lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} |")
     return "\n".join(lines) + "\n"
 
 
@@ -147,3 +147,71 @@ def table3_values(published: list[dict], runs: Mapping[str, str],
             paper[f"{prefix}.unstable"] = 1.0
             reproduced[f"{prefix}.unstable"] = found["unstable"]
     return paper, reproduced
+
+
+def _peak_index(values, t=None, window: float = math.inf) -> int:
+    import numpy as np
+
+    values = np.where(np.isfinite(values), values, -np.inf)
+    if t is not None:
+        values = np.where(t < window, values, -np.inf)
+    return int(np.argmax(values))
+
+
+def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]:
+    """Numbers quoted in the paper's text (published.yaml 'text', 'nonlinear_text') and
+    diagnostics without a published value ('extra.*'), all from the artefacts."""
+    import numpy as np
+
+    from .energy import base_flow_energy
+
+    def load(name):
+        return read_h5(artefacts[name])[0]
+
+    ol_bound, lqr_bound, lqr_sim = load("ol_bound"), load("lqr_bound"), load("lqr_sim")
+    E0 = float(ol_bound["E0"])
+    values = {
+        "text.E0": E0,
+        "text.base_flow_energy_density": base_flow_energy(),
+        "text.lqr_upper_wall_velocity_peak": float(lqr_sim["peak_wall_velocity"]),
+        "text.lqr_fluid_transpired_peak": float(lqr_sim["peak_transpired"]),
+        "text.pair_bound_max_ol": float(np.max(load("modes_ol")["pair_bounds"])),
+        "text.pair_bound_max_lqr": float(np.max(load("modes_lqr")["pair_bounds"])),
+        "nonlinear_text.ol_large_linear_peak": float(ol_bound["theta"]) * 1e4 * E0,
+        "nonlinear_text.lqr_large_linear_peak": float(lqr_bound["theta"]) * 1e4 * E0,
+    }
+    for name, key, sign in (("cfd_lqr_m1", "text.small_perturbation_energy_agreement", 1),
+                            ("cfd_lqr_m10000",
+                             "text.large_perturbation_lqr_state_energy_underestimate", -1)):
+        run = load(name)
+        i = _peak_index(run["E_mesh"], run["t"], window)
+        ratio = run["E_states"][i] / run["E_mesh"][i] - 1.0
+        values[key] = float(abs(ratio) if sign > 0 else -ratio)
+    # the large OL run follows the linear one (scaled to its E(0)) to 10 % until ...
+    run, lin = load("cfd_ol_m10000"), load("ol_sim")
+    E_lin = np.interp(run["t"], lin["t"], lin["E"]) * run["E_mesh"][0]
+    apart = np.flatnonzero(np.abs(run["E_mesh"] / E_lin - 1.0) > 0.1)
+    values["nonlinear_text.ol_large_agreement_until"] = float(run["t"][apart[0]]) if apart.size \
+        else math.nan
+    run = load("cfd_ol_m5625")
+    values["nonlinear_text.lqg_5625_ol_reference_peak"] = float(
+        run["E_mesh"][_peak_index(run["E_mesh"], run["t"], window)])
+    lqe_data = load("lqe")
+    values["extra.theta_error"] = float(lqe_data["theta_error"])
+    values["extra.t_error"] = float(lqe_data["t_error"])
+    values["extra.slowest_estimator_pole"] = float(np.real(lqe_data["slowest_pole"]))
+    values["extra.lqe_riccati_residual"] = float(lqe_data["residual"])
+    values["extra.lqr_riccati_residual"] = float(load("lqr")["residual"])
+    return values
+
+
+def text_rows(published: Mapping, values: Mapping[str, float]) -> list[dict]:
+    """Rows for :func:`text_values`: published ones first, then the extra diagnostics."""
+    paper = {f"text.{k}": v for k, v in published["text"].items()}
+    paper |= {f"nonlinear_text.{k}": v for k, v in published["nonlinear_text"].items()}
+    rows = comparison_rows(paper, values)
+    for key, value in values.items():
+        if key.startswith("extra."):
+            rows.append({"quantity": key, "paper": math.nan, "reproduced": float(value),
+                         "rel_error": math.nan})
+    return rows

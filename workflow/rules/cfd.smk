@@ -66,7 +66,7 @@ rule cfd_grid_study:
     wildcard_constraints:
         i=r"\d+",
     params:
-        **CFD_RUN_PARAMS,
+        **(CFD_RUN_PARAMS | {"t_end": CFD["convergence"]["t_end"]}),
         system="ol",
         multiple=CFD["convergence"]["multiple"],
         grid=lambda wc: CFD["convergence"]["grids"][int(wc.i)],

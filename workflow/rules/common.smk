@@ -41,7 +41,7 @@ def figure_files(names):
 def all_targets():
     targets = figure_files(FIGURES_LINEAR + ["fig_lqe_sweep"])
     targets += figure_files(["fig16", "fig17", "fig18", "fig19"])
-    tables = ("table1", "table2", "table3", "cfd_grid_convergence")
+    tables = ("table1", "table2", "table3", "text", "cfd_grid_convergence")
     targets += [f"{RESULTS}/tables/{t}.{ext}" for t in tables for ext in ("csv", "md")]
     return targets + [f"{RESULTS}/tables/summary.md"]
 

@@ -49,7 +49,7 @@ rule table2:
 rule readme:
     input:
         **{name: f"{RESULTS}/tables/{name}.md"
-           for name in ("table1", "table2", "table3", "cfd_grid_convergence")},
+           for name in ("table1", "table2", "table3", "text", "cfd_grid_convergence")},
     output:
         summary=f"{RESULTS}/tables/summary.md",
     params:
@@ -59,5 +59,36 @@ rule readme:
         f"{RESULTS}/logs/readme.log",
     benchmark:
         f"{RESULTS}/benchmarks/readme.tsv",
+    script:
+        "../scripts/stage.py"
+
+
+rule table_text:
+    input:
+        published=config["published"],
+        ol_bound=f"{RESULTS}/bounds/open_loop_N{N_PROD}.h5",
+        lqr_bound=f"{RESULTS}/bounds/lqr_N{N_PROD}.h5",
+        lqr_sim=f"{RESULTS}/linsim/lqr_N{N_PROD}.h5",
+        ol_sim=f"{RESULTS}/linsim/open_loop_N{N_PROD}.h5",
+        modes_ol=f"{RESULTS}/modes/open_loop_N{N_PROD}.h5",
+        modes_lqr=f"{RESULTS}/modes/lqr_N{N_PROD}.h5",
+        lqe=f"{RESULTS}/synthesis/lqe_{LQE_KIND}_N{N_PROD}.h5",
+        lqr=f"{RESULTS}/synthesis/lqr_N{N_PROD}.h5",
+        cfd_lqr_m1=f"{RESULTS}/cfd/lqr_m1.h5",
+        cfd_lqr_m10000=f"{RESULTS}/cfd/lqr_m10000.h5",
+        cfd_ol_m10000=f"{RESULTS}/cfd/ol_m10000.h5",
+        cfd_ol_m5625=f"{RESULTS}/cfd/ol_m5625.h5",
+    output:
+        csv_path=report(
+            f"{RESULTS}/tables/text.csv", caption="../report/table.rst", category="Tables"
+        ),
+        md_path=f"{RESULTS}/tables/text.md",
+    params:
+        stage="text_table_stage",
+        window=config["cfd"]["table_window"],
+    log:
+        f"{RESULTS}/logs/table_text.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table_text.tsv"
     script:
         "../scripts/stage.py"
