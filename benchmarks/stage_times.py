@@ -40,7 +40,7 @@ def main(folder: str = "results/benchmarks") -> None:
         totals[stage_of(path.stem)].append(float(row["s"]))
     print("| stage | jobs | total wall time | longest job |")
     print("|---|---:|---:|---:|")
-    for _, label in STAGES:
+    for label in dict.fromkeys(label for _, label in STAGES):
         if label in totals:
             t = totals[label]
             print(f"| {label} | {len(t)} | {sum(t):.1f} s | {max(t):.1f} s |")

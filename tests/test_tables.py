@@ -1,0 +1,44 @@
+"""Tables: published against reproduced, CSV and Markdown forms."""
+
+import math
+
+import pytest
+
+from poiseuille_control.energy import base_flow_energy
+from poiseuille_control.tables import (
+    comparison_rows,
+    flatten,
+    run_name,
+    to_csv,
+    to_markdown,
+    write_table,
+)
+
+
+def test_rows_follow_the_published_keys(published):
+    reproduced = {"eigensystem.ol": 4896.95, "eigensystem.lqr": 848.0}
+    rows = comparison_rows(published["table1"], reproduced)
+    assert [r["quantity"] for r in rows][:2] == ["eigensystem.ol", "eigensystem.ol_time"]
+    by_name = {r["quantity"]: r for r in rows}
+    assert by_name["eigensystem.ol"]["rel_error"] == pytest.approx(0.01 / 4896.94)
+    assert by_name["eigensystem.lqr"]["rel_error"] == pytest.approx(-0.81 / 848.81)
+    assert math.isnan(by_name["eigensystem.ol_time"]["reproduced"])
+    assert len(rows) == len(flatten(published["table1"])) == 8
+
+
+def test_csv_and_markdown(tmp_path):
+    rows = comparison_rows({"a": {"b": 2.0}}, {"a.b": 2.5})
+    assert to_csv(rows) == "quantity,paper,reproduced,rel_error\na.b,2,2.5,0.25\n"
+    assert "| `a.b` | 2 | 2.5 | +25.000 % |" in to_markdown(rows, "T")
+    write_table(rows, tmp_path / "t.csv", tmp_path / "t.md", "T")
+    assert (tmp_path / "t.csv").read_text().startswith("quantity,paper")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.md"]
+
+
+def test_run_names():
+    assert run_name("OL/LQE", 5625) == "ol_m5625"
+    assert run_name("LQG", 10000.0) == "lqg_m10000"
+
+
+def test_base_flow_energy_is_four_fifteenths():
+    assert base_flow_energy() == pytest.approx(4.0 / 15.0, rel=1e-14)
