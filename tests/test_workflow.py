@@ -108,7 +108,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["cfd_run"] == 8
     allowed = {"cfd_run", "table3", "cfd_grid_convergence_table", "fig16", "fig17", "fig18",
-               "fig19", "readme", "all"}
+               "fig19", "table_text", "readme", "all"}
     assert set(rules) <= allowed, set(rules) - allowed
 
 
