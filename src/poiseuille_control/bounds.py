@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -77,7 +78,7 @@ class TransientBound:
         k = alive[-1] + 1 if alive.size else 1
         return (self._R[:k, :k] * decay[None, :k]) @ self._R_inv[:k]
 
-    @property
+    @cached_property
     def _mode_weights(self) -> NDArray:
         return np.linalg.norm(self._R, axis=0) * np.linalg.norm(self._R_inv, axis=1)
 

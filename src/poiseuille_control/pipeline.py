@@ -157,10 +157,6 @@ def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, outp
                                       "system": "lqg" if K is not None else "open-loop-lqe"})
 
 
-def ensure_parent(path: str) -> None:
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-
-
 def _published(path: str) -> dict:
     import yaml
 
