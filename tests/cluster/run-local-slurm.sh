@@ -109,6 +109,7 @@ if [[ -z $NODE ]]; then
     NODE="NodeName=$HOST CPUs=$(nproc) RealMemory=$(free -m | awk '/^Mem:/{print $2}')"
 fi
 NODE=$(sed "s/^NodeName=[^ ]*/NodeName=$HOST/" <<<"$NODE")
+NODE_CPUS=$(grep -o 'CPUs=[0-9]*' <<<"$NODE" | cut -d= -f2)
 
 cat >"$SLURM_CONF" <<EOF
 # One-node test cluster written by tests/cluster/run-local-slurm.sh
@@ -156,10 +157,12 @@ fi
 ln -s "$SLURM_CONF" "$ETC_CONF"
 
 # --- 3. daemons --------------------------------------------------------------------------
+# In their own sessions (setsid), so that a Ctrl-C reaches snakemake (which then cancels its
+# SLURM jobs) but not the daemons, which the EXIT trap stops afterwards.
 say "starting munged, slurmctld, slurmd ($HOST: ${NODE#NodeName=$HOST })"
 dd if=/dev/urandom of="$CLUSTER/munge/munge.key" bs=1024 count=1 status=none
 chmod 400 "$CLUSTER/munge/munge.key"
-munged --foreground --force --socket="$CLUSTER/munge/munge.socket" \
+setsid munged --foreground --force --socket="$CLUSTER/munge/munge.socket" \
     --key-file="$CLUSTER/munge/munge.key" --pid-file="$CLUSTER/munge/munged.pid" \
     --seed-file="$CLUSTER/munge/munged.seed" --log-file="$CLUSTER/log/munged.log" \
     >>"$CLUSTER/log/munged.out" 2>&1 &
@@ -167,12 +170,12 @@ echo "munged $!" >>"$PIDS"
 for _ in $(seq 50); do [[ -S $CLUSTER/munge/munge.socket ]] && break; sleep 0.2; done
 [[ -S $CLUSTER/munge/munge.socket ]] || { cat "$CLUSTER"/log/munged.*; die "munged did not start"; }
 
-slurmctld -D -f "$SLURM_CONF" >>"$CLUSTER/log/slurmctld.out" 2>&1 &
+setsid slurmctld -D -f "$SLURM_CONF" >>"$CLUSTER/log/slurmctld.out" 2>&1 &
 echo "slurmctld $!" >>"$PIDS"
 for _ in $(seq 100); do scontrol ping 2>/dev/null | grep -q UP && break; sleep 0.2; done
 scontrol ping | grep -q UP || { tail -20 "$CLUSTER/log/slurmctld.log"; die "slurmctld not up"; }
 
-slurmd -D -f "$SLURM_CONF" -N "$HOST" >>"$CLUSTER/log/slurmd.out" 2>&1 &
+setsid slurmd -D -f "$SLURM_CONF" -N "$HOST" >>"$CLUSTER/log/slurmd.out" 2>&1 &
 echo "slurmd $!" >>"$PIDS"
 state=
 for _ in $(seq 120); do
@@ -194,8 +197,11 @@ cd "$RUN/main"
 
 say "snakemake --profile $PROFILE --configfile config/quick.yaml ${TARGETS[*]}"
 set +e
-# keep-successful-logs: the logs are this check's evidence; 10 s first poll: faster test
-timeout "$TIMEOUT" "$VENV_BIN/snakemake" --profile "$PROFILE" --configfile config/quick.yaml \
+# keep-successful-logs: the logs are this check's evidence; 10 s first poll: faster test;
+# --cores: a group job must fit on this node (the profile allows 4 CPUs per group job).
+# On timeout snakemake gets SIGINT, as from Ctrl-C, and cancels its SLURM jobs.
+timeout -s INT -k 120 "$TIMEOUT" "$VENV_BIN/snakemake" --profile "$PROFILE" \
+    --configfile config/quick.yaml --cores "$NODE_CPUS" \
     --slurm-keep-successful-logs --slurm-init-seconds-before-status-checks 10 \
     "${TARGETS[@]}" >"$RUN/snakemake.log" 2>&1
 SM_RC=$?

@@ -1,0 +1,116 @@
+# Snakemake 9 profile: every job is submitted to SLURM (snakemake-executor-plugin-slurm 2.8).
+#   .venv/bin/snakemake --profile profiles/slurm [--configfile config/quick.yaml] [targets]
+# Run it from the repository root on a login node; the compute nodes must see this checkout
+# and its .venv on a shared file system (each job runs `.venv/bin/python -m snakemake`).
+executor: slurm
+jobs: 100               # jobs queued or running at once (the paper's DAG has ~140)
+latency-wait: 60        # seconds to wait for a job's outputs to show up on the shared FS
+retries: 1              # one resubmission; "... * attempt" requests below double for it
+rerun-incomplete: true
+keep-going: true
+printshellcmds: true
+# With a cluster executor `cores` does not limit the workflow (`jobs` does), only the group
+# jobs below: their members run at most 4 at a time, so one group asks for <= 4 CPUs.
+# Must not exceed the CPUs of one node, or the group job stays PENDING for ever.
+cores: 4
+
+# Job status without accounting. The plugin defaults to `sacct` whenever the binary exists;
+# without slurmdbd (AccountingStorageType=accounting_storage/none) every sacct poll fails,
+# so Snakemake never learns that a job has finished and waits for ever. `squeue` asks
+# slurmctld, which remembers finished jobs for MinJobAge seconds (default 300). The plugin
+# still falls back to sacct if MinJobAge < 3 x slurm-init-seconds-before-status-checks
+# (default 40 s, so MinJobAge >= 120 s is needed). With working accounting sacct is the
+# better choice: then set this to sacct or delete the line.
+slurm-status-command: squeue
+slurm-status-attempts: 5
+# Job logs: .snakemake/slurm_logs/rule_<rule>/<wildcards>/<jobid>.log. The plugin deletes
+# the logs of successful jobs; set this to true to keep them.
+slurm-keep-successful-logs: false
+# slurm-no-account: true   # cluster without accounts: skip the plugin's (sacct) guess
+# slurm-qos: normal
+
+# Requests of every job unless its rule or set-resources says otherwise (in practice: the
+# figure and table rules). Partition and account: unset = the cluster's default partition
+# and the plugin's guess of your account; to choose, uncomment (they apply to every job).
+default-resources:
+  runtime: 5            # minutes
+  mem_mb: 1000
+  cpus_per_task: 1      # = config `threads` (1: multi-threaded OpenBLAS is slower here)
+  # slurm_partition: "compute"
+  # slurm_account: "myproject"
+
+# Per rule, for config/config.yaml (the paper). Measured on one core (results/benchmarks):
+# every job takes under a minute and < 200 MB; CFD runs ~40 s on the 96 x 32 grid, the
+# r and s sweeps at N = 100 ~60 s. Requests leave ample room for slower nodes and larger
+# settings. Values may be Python expressions; `attempt` is 2 on the retry.
+set-resources:
+  cfd_run:              # non-linear finite-volume runs (section 6.7), single-threaded
+    runtime: "30 * attempt"
+    mem_mb: "2000 * attempt"
+    cpus_per_task: 1
+  cfd_grid_study:       # the same run on up to 128 x 48 cells
+    runtime: "60 * attempt"
+    mem_mb: "4000 * attempt"
+    cpus_per_task: 1
+  lqr_sweep:            # 14 Riccati solutions per N (figure 1)
+    runtime: "20 * attempt"
+    mem_mb: "2000 * attempt"
+    cpus_per_task: 1
+  lqe_sweep:
+    runtime: "20 * attempt"
+    mem_mb: "2000 * attempt"
+    cpus_per_task: 1
+  lqe:
+    runtime: "10 * attempt"
+    mem_mb: "2000 * attempt"
+    cpus_per_task: 1
+  lqr:
+    runtime: "10 * attempt"
+    mem_mb: "2000 * attempt"
+    cpus_per_task: 1
+  # Models, bounds, modes, linear simulations: seconds each.
+  model:            {runtime: 5, mem_mb: 1000}
+  open_loop_bound:  {runtime: "10 * attempt", mem_mb: 1000}
+  lqr_bound:        {runtime: "10 * attempt", mem_mb: 1000}
+  modes_open_loop:  {runtime: 10, mem_mb: 1000}
+  modes_lqr:        {runtime: 10, mem_mb: 1000}
+  linsim_open_loop: {runtime: "10 * attempt", mem_mb: 1000}
+  linsim_lqr:       {runtime: "10 * attempt", mem_mb: 1000}
+  linsim_lqe:       {runtime: "10 * attempt", mem_mb: 1000}
+  linsim_lqg:       {runtime: "10 * attempt", mem_mb: 1000}
+
+# Figures and tables take seconds each: rather than one SLURM job per figure, pack them into
+# two group jobs (a profile cannot declare localrules; `all` has no action and runs locally).
+# A group job is submitted once all its inputs exist. Its request: members 4 at a time
+# (`cores`), CPUs and mem_mb summed over one layer, runtime summed over the layers.
+# Rules named here that the workflow does not have are ignored.
+groups:
+  - fig01=report_linear
+  - fig02=report_linear
+  - fig03=report_linear
+  - fig04=report_linear
+  - fig05=report_linear
+  - fig06=report_linear
+  - fig07=report_linear
+  - fig08=report_linear
+  - fig09=report_linear
+  - fig10=report_linear
+  - fig11=report_linear
+  - fig12=report_linear
+  - fig13=report_linear
+  - fig14=report_linear
+  - fig15=report_linear
+  - fig_lqe_sweep=report_linear
+  - table1=report_linear
+  - table2=report_linear
+  - fig16=report_cfd
+  - fig17=report_cfd
+  - fig18=report_cfd
+  - fig19=report_cfd
+  - table3=report_cfd
+  - table_text=report_cfd
+  - cfd_grid_convergence_table=report_cfd
+  - readme=report_cfd
+group-components:       # up to this many independent pieces in one group job
+  - report_linear=30
+  - report_cfd=10
