@@ -47,7 +47,7 @@ def figure_lqe_sweep(data: dict, stem) -> None:
     from .common import plt
 
     fig, axes = plt.subplots(2, 1, figsize=(8.0, 7.5), sharex=True)
-    fig.suptitle("LQE estimated energy bound θ_Est (peak E_est from X_worst, zero initial "
+    fig.suptitle("LQE estimated energy bound θ_Est (peak E_est from X_worst, zero initial\n"
                  "estimates) and slowest estimator pole vs s", fontsize=10)
     for N, d in _by_N(data):
         for kind, style in zip(json.loads(d["attrs"]["kinds"]), ("-", "--"), strict=False):
