@@ -127,7 +127,8 @@ def linsim_open_loop_stage(model_path: str, bound_path: str, output: str, dt: fl
     model = load_model(model_path)
     x0 = read_h5(bound_path)[0]["x_worst"]
     result = simulate_open_loop(model, x0, dt, t_end)
-    write_h5(output, result | _peak_datasets(result, ["E"]), {"N": model.params.N, "dt": dt})
+    write_h5(output, result | _peak_datasets(result, ["E"]),
+             {"N": model.params.N, "dt": dt, "t_end": t_end})
 
 
 def linsim_lqr_stage(model_path: str, lqr_path: str, bound_path: str, output: str,
@@ -141,7 +142,7 @@ def linsim_lqr_stage(model_path: str, lqr_path: str, bound_path: str, output: st
         "peak_wall_velocity": np.abs(result["wall_velocity"][:, 0]).max(),
         "peak_transpired": np.abs(result["transpired"][:, 0]).max(),
     }
-    write_h5(output, result | extra, {"N": model.params.N, "dt": dt})
+    write_h5(output, result | extra, {"N": model.params.N, "dt": dt, "t_end": t_end})
 
 
 def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, output: str,
@@ -153,7 +154,7 @@ def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, outp
     K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
     result = simulate_estimator(model, L, x0, dt, t_end, K)
     extra = _peak_datasets(result, ["E", "E_est", "E_error"])
-    write_h5(output, result | extra, {"N": model.params.N, "dt": dt,
+    write_h5(output, result | extra, {"N": model.params.N, "dt": dt, "t_end": t_end,
                                       "system": "lqg" if K is not None else "open-loop-lqe"})
 
 
