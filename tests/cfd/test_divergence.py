@@ -5,31 +5,15 @@ import pytest
 
 from poiseuille_control.cfd import (
     ChannelSolver,
-    Fields,
     divergence,
     fields_from_profiles,
     fourier_profiles,
     make_grid,
-    project,
 )
 
+from .random_fields import random_solenoidal
+
 BETA = 2.044
-
-
-def _random_fields(g, rng, amp=0.05):
-    """Smooth multi-mode (0..3 beta) fields vanishing at the walls, then projected."""
-    u = np.zeros((g.ny, g.nz))
-    v = np.zeros((g.ny + 1, g.nz))
-    w = np.zeros((g.ny, g.nz))
-    yc, yf = g.y_centres, g.y_faces[1:-1]
-    for m in range(4):
-        ec, ef = np.exp(1j * m * BETA * g.z_centres), np.exp(1j * m * BETA * g.z_faces)
-        for arr, y, e in ((u, yc, ec), (w, yc, ef)):
-            c = rng.normal(size=4) + 1j * rng.normal(size=4)
-            arr += amp * np.real(((1 - y**2) * np.polyval(c, y))[:, None] * e)
-        c = rng.normal(size=4) + 1j * rng.normal(size=4)
-        v[1:-1] += amp * np.real(((1 - yf**2) * np.polyval(c, yf))[:, None] * ec)
-    return project(Fields(u, v, w), g)
 
 
 def _relative_divergence(f, g):
@@ -47,7 +31,7 @@ def _wall(t):
 def test_divergence_round_off_every_step(ny, nz, stretching):
     g = make_grid(ny, nz, BETA, stretching)
     dt = 0.05
-    f = _random_fields(g, np.random.default_rng(7))
+    f = random_solenoidal(g, np.random.default_rng(7), 0.05)
     assert _relative_divergence(f, g) < 1e-13
     solver = ChannelSolver(g, 1000.0, dt)
     worst = 0.0

@@ -6,7 +6,7 @@ import scipy.fft
 
 from poiseuille_control.cfd import make_grid
 from poiseuille_control.cfd.convection import explicit_terms
-from poiseuille_control.cfd.fields import Fields, project
+from poiseuille_control.cfd.fields import Fields
 from poiseuille_control.cfd.operators import (
     YEigen,
     laplacian_centres,
@@ -17,6 +17,8 @@ from poiseuille_control.cfd.operators import (
     z_symbols,
 )
 from poiseuille_control.cfd.poisson import PoissonSolver
+
+from .random_fields import random_solenoidal
 
 BETA = 2.044
 
@@ -70,25 +72,10 @@ def test_poisson_solver_residual():
     assert abs(g.dy @ phi.sum(axis=1)) < 1e-12 * np.abs(phi).max()  # null mode removed
 
 
-def _random_solenoidal(g, rng, amp=0.1):
-    u = np.zeros((g.ny, g.nz))
-    v = np.zeros((g.ny + 1, g.nz))
-    w = np.zeros((g.ny, g.nz))
-    yc, yf = g.y_centres, g.y_faces[1:-1]
-    for m in range(4):
-        ec, ef = np.exp(1j * m * BETA * g.z_centres), np.exp(1j * m * BETA * g.z_faces)
-        for arr, y, e in ((u, yc, ec), (w, yc, ef)):
-            c = rng.normal(size=4) + 1j * rng.normal(size=4)
-            arr += amp * np.real(((1 - y**2) * np.polyval(c, y))[:, None] * e)
-        c = rng.normal(size=4) + 1j * rng.normal(size=4)
-        v[1:-1] += amp * np.real(((1 - yf**2) * np.polyval(c, yf))[:, None] * ec)
-    return project(Fields(u, v, w), g)
-
-
 def test_convection_is_energy_neutral():
     """Skew-symmetric convection: sum(q . N(q)) = 0 for solenoidal fields with closed walls."""
     g = make_grid(20, 12, BETA, stretching=1.8)
-    f = _random_solenoidal(g, np.random.default_rng(5))
+    f = random_solenoidal(g, np.random.default_rng(5), 0.1)
     ru, rv, rw = explicit_terms(f, g)
     ru_conv = ru - 2.0 * g.y_centres[:, None] * 0.5 * (f.v[1:] + f.v[:-1])
     scale = np.abs(ru).max() * np.abs(f.u).max() * 2 * g.lz
