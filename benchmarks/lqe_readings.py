@@ -40,6 +40,7 @@ from poiseuille_control.model import (
     FlowParameters,
     PlantModel,
     build_model,
+    complex_form,
     real_form,
     real_vector,
 )
@@ -113,8 +114,7 @@ def design_cp(model: PlantModel, W: np.ndarray, T_cp: np.ndarray | None = None):
     A_cp, C_cp = T @ model.A_internal @ T_inv, model.C_internal @ T_inv
     V = S_WEIGHT * np.eye(C_cp.shape[0], dtype=complex)
     sol = solve_care(A_cp.conj().T, C_cp.conj().T, W.astype(complex), V)
-    n = len(T)
-    P = sol.P[:n, :n] + 1j * sol.P[n:, :n]
+    P = complex_form(sol.P)
     return model.to_paper @ T_inv @ (P @ C_cp.conj().T / S_WEIGHT), sol.residual
 
 
@@ -161,8 +161,7 @@ def design_velocity_form(model: PlantModel, W: np.ndarray):
     A_cp, C_cp = T @ model.A_velocity_internal @ T_inv, model.C_internal[:, sl] @ T_inv
     V = S_WEIGHT * np.eye(C_cp.shape[0], dtype=complex)
     sol = solve_care(A_cp.conj().T, C_cp.conj().T, W[np.ix_(keep, keep)].astype(complex), V)
-    n = len(T)
-    P = sol.P[:n, :n] + 1j * sol.P[n:, :n]
+    P = complex_form(sol.P)
     return T_inv @ (P @ C_cp.conj().T / S_WEIGHT), sol.residual
 
 

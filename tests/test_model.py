@@ -8,7 +8,7 @@ from scipy.optimize import brentq
 from poiseuille_control.model import (
     FlowParameters,
     build_model,
-    complex_vector,
+    complex_form,
     real_form,
     real_vector,
 )
@@ -198,7 +198,8 @@ def test_real_form_preserves_dynamics():
     m = paper_model(16)
     x = random_state(m)
     np.testing.assert_allclose(real_form(m.A) @ real_vector(x), real_vector(m.A @ x))
-    np.testing.assert_allclose(complex_vector(real_vector(x)), x)
+    np.testing.assert_allclose(complex_form(real_vector(x)), x)
+    np.testing.assert_allclose(complex_form(real_form(m.A)), m.A)
 
 
 @pytest.mark.parametrize(

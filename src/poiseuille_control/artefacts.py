@@ -14,6 +14,7 @@ import subprocess
 import tempfile
 from collections.abc import Mapping
 from contextlib import contextmanager
+from dataclasses import asdict
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
@@ -23,6 +24,8 @@ import h5py
 import numpy as np
 
 from . import __version__
+from .energy import energy_matrix
+from .model import FlowParameters, PlantModel
 
 LIBRARIES = ("numpy", "scipy", "h5py", "control", "slycot", "matplotlib", "snakemake")
 
@@ -86,6 +89,15 @@ def atomic_h5(path: str | os.PathLike, params: Mapping[str, Any] | None = None):
         raise
 
 
+def write_text(path: str | os.PathLike, text: str) -> None:
+    """Write a text artefact (table, summary) atomically: temporary file, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def write_h5(
     path: str | os.PathLike,
     datasets: Mapping[str, Any],
@@ -115,10 +127,6 @@ MODEL_ARRAYS = ("A", "B", "C", "A_internal", "B_internal", "C_internal", "to_pap
 
 def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] | None = None):
     """Model artefact: A, B, C, Q, T_cp (paper states), the internal basis and the points."""
-    from dataclasses import asdict
-
-    from .energy import energy_matrix
-
     datasets = {name: getattr(model, name) for name in MODEL_ARRAYS}
     datasets |= {
         "Q": energy_matrix(model),
@@ -136,8 +144,6 @@ def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] |
 
 def load_model(path: str | os.PathLike):
     """Rebuild the :class:`~poiseuille_control.model.PlantModel` stored by :func:`save_model`."""
-    from .model import FlowParameters, PlantModel
-
     data, attrs = read_h5(path)
     params = FlowParameters(
         float(attrs["alpha"]), float(attrs["beta"]), float(attrs["reynolds"]), int(attrs["N"])

@@ -29,6 +29,8 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
+from .energy import energy_factor
+
 # Beyond this condition number of R the eigenvector form loses too many digits.
 EIGENBASIS_CONDITION_LIMIT = 1e10
 SCAN_POINTS_PER_DECADE = 10
@@ -93,7 +95,7 @@ class TransientBound:
     def frobenius_bounds(self, t: float | NDArray) -> tuple[NDArray, NDArray]:
         """Lower and upper bounds ||Phi||_F^2 / n <= epsilon <= ||Phi||_F^2 (figure 2)."""
         times = np.atleast_1d(np.asarray(t, dtype=float))
-        fro = np.array([np.linalg.norm(self.propagator(ti), "fro") ** 2 for ti in times])
+        fro = np.array([np.linalg.norm(self._propagator_rows(ti), "fro") ** 2 for ti in times])
         n = self._R.shape[0]
         return fro / n, fro
 
@@ -250,8 +252,6 @@ def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
     ``states`` selects the internal states A acts on (all, or the interior ones of the
     control-by-velocity form); the energy is the model's Q restricted to them.
     """
-    from .energy import energy_factor
-
     factor = energy_factor(model, "internal")[:, states]
     bound = diachronic_bound(A_internal, factor=factor)
     x_internal = np.zeros(model.layout.size, dtype=complex)

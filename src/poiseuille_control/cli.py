@@ -14,7 +14,9 @@ from collections.abc import Sequence
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from .bounds import closed_loop_bound, open_loop_bound
 from .model import FlowParameters, build_model
+from .synthesis import lqr
 
 
 def _finite_float(name: str):
@@ -85,9 +87,6 @@ def _params(args: argparse.Namespace) -> FlowParameters:
 
 
 def _bound(args: argparse.Namespace) -> dict:
-    from .bounds import closed_loop_bound, open_loop_bound
-    from .synthesis import lqr
-
     model = build_model(_params(args))
     if args.system == "ol":
         result = open_loop_bound(model)

@@ -9,6 +9,8 @@ paper's 0.5).  Everything runs in the model's internal basis, where the energy i
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
@@ -110,7 +112,14 @@ def simulate_estimator(
     }
 
 
-def peak(times: NDArray, values: NDArray) -> tuple[float, float]:
-    """Largest sampled value and its time (theta 'by linear simulation', Table 1-2)."""
-    i = int(np.argmax(values))
-    return float(values[i]), float(times[i])
+def peak_index(times: NDArray, values: NDArray, window: float = math.inf) -> int:
+    """Index of the largest finite value with t < window (-1 if there is none)."""
+    mask = (np.asarray(times) < window) & np.isfinite(values)
+    return int(np.argmax(np.where(mask, values, -np.inf))) if mask.any() else -1
+
+
+def peak(times: NDArray, values: NDArray, window: float = math.inf) -> tuple[float, float]:
+    """Largest sampled value and its time, over t < window (theta 'by linear simulation',
+    Tables 1-2; Table 3's max over t < 600); NaN, NaN if there is none."""
+    i = peak_index(times, values, window)
+    return (float(values[i]), float(times[i])) if i >= 0 else (math.nan, math.nan)

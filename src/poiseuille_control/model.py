@@ -355,8 +355,11 @@ def real_vector(x: NDArray) -> NDArray[np.float64]:
     return np.concatenate([x.real, x.imag], axis=0)
 
 
-def complex_vector(X: NDArray) -> NDArray[np.complex128]:
-    """Inverse of :func:`real_vector`."""
+def complex_form(X: NDArray) -> NDArray[np.complex128]:
+    """Inverse of :func:`real_form` (matrices) and :func:`real_vector` (vectors)."""
     X = np.asarray(X)
-    half = X.shape[0] // 2
-    return X[:half] + 1j * X[half:]
+    rows = X.shape[0] // 2
+    if X.ndim == 1:
+        return X[:rows] + 1j * X[rows:]
+    cols = X.shape[1] // 2
+    return X[:rows, :cols] + 1j * X[rows:, :cols]

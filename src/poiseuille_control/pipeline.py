@@ -7,17 +7,33 @@ function is usable on its own (and tested) without Snakemake.
 from __future__ import annotations
 
 import json
+import logging
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
+import h5py
 import numpy as np
+import yaml
 
-from .artefacts import load_model, read_h5, save_model, write_h5
-from .bounds import FlowBound, closed_loop_bound, open_loop_bound
-from .energy import reference_energy
+from .artefacts import load_model, provenance, read_h5, save_model, write_h5, write_text
+from .bounds import FlowBound, closed_loop_bound, diachronic_bound, open_loop_bound
+from .cfd import make_grid, run_simulation
+from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
+from .energy import energy_factor, reference_energy
 from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
 from .model import FlowParameters, build_model
+from .modes import modal_analysis
 from .synthesis import lqe, lqr
+from .tables import (
+    comparison_rows,
+    table1_values,
+    table2_values,
+    table3_values,
+    text_rows,
+    text_values,
+    write_table,
+)
 
 EPSILON_SAMPLES = 300
 
@@ -95,9 +111,6 @@ def closed_loop_bound_stage(model_path: str, lqr_path: str, output: str) -> None
 
 def lqe_stage(model_path: str, output: str, s: float, process_noise: str) -> None:
     """LQE gain (section 4.2) with residual, slowest estimator pole and theta_Error (eq. 31)."""
-    from .bounds import diachronic_bound
-    from .energy import energy_factor
-
     model = load_model(model_path)
     est = lqe(model, float(s), process_noise)
     A_err = model.A_internal - (model.from_paper @ est.L_complex) @ model.C_internal
@@ -159,16 +172,12 @@ def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, outp
 
 
 def _published(path: str) -> dict:
-    import yaml
-
     return yaml.safe_load(Path(path).read_text())
 
 
 def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str,
                  csv_path: str, md_path: str) -> None:
     """Table 1 from the bound and linear-simulation artefacts."""
-    from .tables import comparison_rows, table1_values, write_table
-
     rows = comparison_rows(_published(published)["table1"],
                            table1_values(ol_bound, lqr_bound, ol_sim, lqr_sim))
     write_table(rows, csv_path, md_path, "Table 1: diachronic transient energy bound θ")
@@ -177,8 +186,6 @@ def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr
 def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
                  csv_path: str, md_path: str, estimate: str = "E_est") -> None:
     """Table 2 from the linear-simulation artefacts."""
-    from .tables import comparison_rows, table2_values, write_table
-
     rows = comparison_rows(_published(published)["table2"],
                            table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate))
     write_table(rows, csv_path, md_path, "Table 2: θ and θ_Est by linear simulation")
@@ -186,7 +193,7 @@ def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_si
 
 def figure_stage(figure: str, output_png: str, output_pdf: str, **inputs: str) -> None:
     """Load the named input artefacts and draw one figure (plots.FIGURES[figure])."""
-    from .plots import FIGURES
+    from .plots import FIGURES  # matplotlib only in the figure jobs: it costs every job 0.3 s
 
     data = {}
     for name, path in inputs.items():
@@ -198,8 +205,6 @@ def figure_stage(figure: str, output_png: str, output_pdf: str, **inputs: str) -
 def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
                 lqr_path: str | None = None) -> None:
     """Modal analysis of figures 3-7: OL, or LQR with ``lqr_path``, from its X_worst."""
-    from .modes import modal_analysis
-
     model = load_model(model_path)
     bound_data = read_h5(bound_path)[0]
     bound = FlowBound(float(bound_data["theta"]), float(bound_data["t_max"]),
@@ -219,11 +224,6 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
     ``system`` is 'ol' (open loop, LQE observing), 'lqr' or 'lqg'.  E_0 comes from the
     open-loop bound artefact ``reference_path``.  Resumes from its checkpoint if one exists.
     """
-    import logging
-
-    from .cfd import make_grid, run_simulation
-    from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
-
     model = load_model(model_path)
     x0 = read_h5(bound_path)[0]["x_worst"]
     E0 = float(read_h5(reference_path)[0]["E0"])
@@ -247,12 +247,6 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
         sample_every=int(sample_every), checkpoint_every=int(checkpoint_every),
         blowup_energy=float(blowup_energy), logger=logging.getLogger(f"cfd.{system}"),
     )
-    import os
-
-    import h5py
-
-    from .artefacts import provenance
-
     with h5py.File(partial, "a") as f:
         f.attrs.update(provenance() | {"system": system, "E0_multiple": float(multiple),
                                        "E0": E0, "N": model.params.N})
@@ -262,8 +256,6 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
 def table3_stage(published: str, csv_path: str, md_path: str, window: float,
                  **runs: str) -> None:
     """Table 3 from the CFD runs: max over t < window of E and E_est, and the unstable flag."""
-    from .tables import comparison_rows, table3_values, write_table
-
     rows = comparison_rows(*table3_values(_published(published)["table3"], runs, window))
     write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
                 f"{window:g}")
@@ -271,15 +263,12 @@ def table3_stage(published: str, csv_path: str, md_path: str, window: float,
 
 def grid_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
     """Peak energy of the same CFD run on several grids against the finest (issue 4)."""
-    import os
-
     rows = []
     for name, path in runs.items():
         data, attrs = read_h5(path)
-        mask = data["t"] < window
-        i = int(np.argmax(np.where(mask, data["E_mesh"], -np.inf)))
+        E_max, t = peak(data["t"], data["E_mesh"], window)
         rows.append({"grid": name, "ny": int(attrs["ny"]), "nz": int(attrs["nz"]),
-                     "E_max": float(data["E_mesh"][i]), "t": float(data["t"][i])})
+                     "E_max": E_max, "t": t})
     rows.sort(key=lambda r: r["ny"] * r["nz"])
     finest = rows[-1]["E_max"]
     for row in rows:
@@ -291,11 +280,8 @@ def grid_convergence_stage(csv_path: str, md_path: str, window: float, **runs: s
           "| grid | ny | nz | max E | t | vs finest |", "|---|---:|---:|---:|---:|---:|"]
     md += [f"| {r['grid']} | {r['ny']} | {r['nz']} | {r['E_max']:.5g} | {r['t']:.4g} | "
            f"{100 * r['rel_to_finest']:+.2f} % |" for r in rows]
-    for path, text in ((csv_path, "\n".join(lines) + "\n"), (md_path, "\n".join(md) + "\n")):
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        tmp = f"{path}.tmp"
-        Path(tmp).write_text(text)
-        os.replace(tmp, path)
+    write_text(csv_path, "\n".join(lines) + "\n")
+    write_text(md_path, "\n".join(md) + "\n")
 
 
 README_START = "<!-- tables:start (regenerated by the readme rule; do not edit) -->"
@@ -304,23 +290,14 @@ README_END = "<!-- tables:end -->"
 
 def readme_stage(summary: str, readme: str, **tables: str) -> None:
     """Concatenate the Markdown tables into ``summary`` and between the README markers."""
-    import os
-
     body = "\n".join(Path(path).read_text() for path in tables.values())
-    for path, text in ((summary, body),):
-        tmp = f"{path}.tmp"
-        Path(tmp).write_text(text)
-        os.replace(tmp, path)
+    write_text(summary, body)
     readme_path = Path(readme)
-    if not readme_path.exists():
-        return
-    text = readme_path.read_text()
+    text = readme_path.read_text() if readme_path.exists() else ""
     if README_START in text and README_END in text:
         head, rest = text.split(README_START, 1)
         _, tail = rest.split(README_END, 1)
-        tmp = readme_path.with_name(f".{readme_path.name}.tmp")
-        tmp.write_text(f"{head}{README_START}\n{body}{README_END}{tail}")
-        os.replace(tmp, readme_path)
+        write_text(readme_path, f"{head}{README_START}\n{body}{README_END}{tail}")
 
 
 def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Sequence[float],
@@ -347,7 +324,5 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
 def text_table_stage(published: str, csv_path: str, md_path: str, window: float,
                      **artefacts: str) -> None:
     """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals)."""
-    from .tables import text_rows, text_values, write_table
-
     rows = text_rows(_published(published), text_values(artefacts, window))
     write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics")

@@ -1,10 +1,11 @@
 """Riccati synthesis: LQR (section 4.1, eq. 6-8), LQE (section 4.2, eq. 10-16), LQG (4.3).
 
-Each algebraic Riccati equation is solved by several solvers (SciPy's Schur method and
-SLICOT's sb02od through slycot, both on the real-split system, since slycot drops imaginary
-parts) and the solution with the smallest relative residual ||ric(P)||_F / ||P||_F is kept, as
-the paper did with Matlab's care/aresolv (section 6.1).  A solution that misses the paper's
-accuracy threshold (1e-9 for LQR, 1e-7 for LQE) raises :class:`RiccatiAccuracyError`.
+Each algebraic Riccati equation is solved by several solvers (SciPy's Schur method on
+the complex system; SLICOT's sb02od through slycot on its real-split form, since slycot
+drops imaginary parts) and the solution with the smallest relative residual
+||ric(P)||_F / ||P||_F is kept, as Matlab's care/aresolv were compared in section 6.1.
+A solution that misses the paper's accuracy threshold (1e-9 for LQR, 1e-7 for LQE) raises
+:class:`RiccatiAccuracyError`.
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from .model import PlantModel, real_form
+from .energy import energy_matrix, energy_matrix_real
+from .model import PlantModel, complex_form, real_form
 
 LQR_RESIDUAL_MAX = 1e-9
 LQE_RESIDUAL_MAX = 1e-7
@@ -104,6 +106,20 @@ def solve_care(
     return RiccatiSolution(P=best[2], residual=best[0], solver=best[1], residuals=residuals)
 
 
+def _positive_weight(name: str, value: float) -> None:
+    if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a positive number, got {value!r}")
+
+
+def _require_residual(solution: RiccatiSolution, limit: float, what: str) -> None:
+    """A solution missing the paper's threshold is an error naming the design (``what``)."""
+    if not solution.residual < limit:
+        raise RiccatiAccuracyError(
+            f"{what}: Riccati residual {solution.residual:.3g} >= {limit:g} "
+            f"(residuals: {solution.residuals})"
+        )
+
+
 def _to_paper_basis(model: PlantModel, P_internal: NDArray) -> NDArray:
     """P in the paper's real-split states from P in the internal ones (x_int = F x)."""
     F = real_form(model.from_paper)
@@ -124,8 +140,7 @@ class Regulator:
     @property
     def K_complex(self) -> NDArray[np.complex128]:
         """The complex gain of the complex model: real_form(K_complex) == K."""
-        p, n = self.K.shape[0] // 2, self.K.shape[1] // 2
-        return self.K[:p, :n] + 1j * self.K[p:, :n]
+        return complex_form(self.K)
 
 
 def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regulator:
@@ -137,22 +152,13 @@ def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regula
     in the badly scaled paper basis (limited by round-off in forming it, ~1e-9 at N = 100)
     is recorded alongside as ``paper_basis_residual``.
     """
-    from .energy import energy_matrix
-
-    if not (isinstance(r, int | float) and np.isfinite(r) and r > 0):
-        raise ValueError(f"control weight r must be a positive number, got {r!r}")
+    _positive_weight("control weight r", r)
     Q = energy_matrix(model, "internal").astype(complex)
     R = (r**2 * np.eye(2)).astype(complex)
     solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers)
-    if not solution.residual < LQR_RESIDUAL_MAX:
-        raise RiccatiAccuracyError(
-            f"LQR Riccati residual {solution.residual:.3g} >= {LQR_RESIDUAL_MAX:g} "
-            f"for r = {r:g}, N = {model.params.N} (residuals: {solution.residuals})"
-        )
+    _require_residual(solution, LQR_RESIDUAL_MAX, f"LQR for r = {r:g}, N = {model.params.N}")
     P = _to_paper_basis(model, solution.P)
     A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)
-    from .energy import energy_matrix_real
-
     paper_residual = riccati_residual(A_p, B_p, energy_matrix_real(model), R_r, P)
     K = np.linalg.solve(R_r, B_p.T @ P)
     return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)
@@ -196,11 +202,6 @@ class Estimator:
     s: float
     process_noise: str
 
-    @property
-    def L(self) -> NDArray[np.float64]:
-        """Gain for the real-split paper states and outputs."""
-        return real_form(self.L_complex)
-
 
 def lqe(
     model: PlantModel, s: float, process_noise_kind: str = "tuned",
@@ -212,8 +213,7 @@ def lqe(
     solve_care(A_cp^H, C_cp^H, W, V); L_cp = P C_cp^H V^-1, L = T_cp^-1 L_cp.  The residual
     must be < 1e-7 (section 6.2).
     """
-    if not (isinstance(s, int | float) and np.isfinite(s) and s > 0):
-        raise ValueError(f"measurement noise weight s must be a positive number, got {s!r}")
+    _positive_weight("measurement noise weight s", s)
     # collocation coordinates from the internal basis: X_cp = T x_internal
     T = model.collocation_transform @ model.to_paper
     T_inv = np.linalg.solve(T, np.eye(len(T)))
@@ -222,13 +222,7 @@ def lqe(
     W = process_noise(model, process_noise_kind).astype(complex)
     V = s * np.eye(C_cp.shape[0], dtype=complex)
     solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers)
-    if not solution.residual < LQE_RESIDUAL_MAX:
-        raise RiccatiAccuracyError(
-            f"LQE Riccati residual {solution.residual:.3g} >= {LQE_RESIDUAL_MAX:g} "
-            f"for s = {s:g}, N = {model.params.N} (residuals: {solution.residuals})"
-        )
-    n = A_cp.shape[0]
-    P_cp = solution.P[:n, :n] + 1j * solution.P[n:, :n]  # complex Hermitian from real form
-    L_cp = P_cp @ C_cp.conj().T / s
+    _require_residual(solution, LQE_RESIDUAL_MAX, f"LQE for s = {s:g}, N = {model.params.N}")
+    L_cp = complex_form(solution.P) @ C_cp.conj().T / s
     L_internal = T_inv @ L_cp
     return Estimator(model.to_paper @ L_internal, solution, s, process_noise_kind)

@@ -11,9 +11,12 @@ import io
 import math
 import os
 from collections.abc import Mapping
-from pathlib import Path
 
-from .artefacts import read_h5
+import numpy as np
+
+from .artefacts import read_h5, write_text
+from .energy import base_flow_energy
+from .linsim import peak, peak_index
 
 COLUMNS = ("quantity", "paper", "reproduced", "rel_error")
 
@@ -64,12 +67,8 @@ def to_markdown(rows: list[dict], title: str) -> str:
 def write_table(rows: list[dict], csv_path: str | os.PathLike, md_path: str | os.PathLike,
                 title: str) -> None:
     """Write both forms atomically."""
-    for path, text in ((csv_path, to_csv(rows)), (md_path, to_markdown(rows, title))):
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
+    write_text(csv_path, to_csv(rows))
+    write_text(md_path, to_markdown(rows, title))
 
 
 def _scalar(path: str, name: str) -> float:
@@ -111,16 +110,6 @@ def run_name(system: str, multiple: float) -> str:
     return f"{SYSTEM_KEYS.get(system, system)}_m{int(multiple)}"
 
 
-def _windowed_peak(t, values, window: float) -> tuple[float, float]:
-    import numpy as np
-
-    mask = (t < window) & np.isfinite(values)
-    if not mask.any():
-        return math.nan, math.nan
-    i = int(np.argmax(np.where(mask, values, -np.inf)))
-    return float(values[i]), float(t[i])
-
-
 def table3_values(published: list[dict], runs: Mapping[str, str],
                   window: float) -> tuple[dict, dict]:
     """(published, reproduced) flat dicts for Table 3; ``runs`` maps run names to artefacts.
@@ -134,10 +123,10 @@ def table3_values(published: list[dict], runs: Mapping[str, str],
         name = run_name(row["system"], row["E0_multiple"])
         prefix = f"{row['system']}.m{int(row['E0_multiple'])}"
         data, attrs = read_h5(runs[name])
-        E_max, t = _windowed_peak(data["t"], data["E_mesh"], window)
+        E_max, t = peak(data["t"], data["E_mesh"], window)
         found = {"E_max": E_max, "t": t}
         if "E_est" in data:
-            found["E_est_max"], found["t_est"] = _windowed_peak(data["t"], data["E_est"], window)
+            found["E_est_max"], found["t_est"] = peak(data["t"], data["E_est"], window)
         found["unstable"] = 1.0 if str(attrs["status"]) == "unstable" else 0.0
         for field in ("E_max", "t", "E_est_max", "t_est"):
             if field in row:
@@ -149,21 +138,9 @@ def table3_values(published: list[dict], runs: Mapping[str, str],
     return paper, reproduced
 
 
-def _peak_index(values, t=None, window: float = math.inf) -> int:
-    import numpy as np
-
-    values = np.where(np.isfinite(values), values, -np.inf)
-    if t is not None:
-        values = np.where(t < window, values, -np.inf)
-    return int(np.argmax(values))
-
-
 def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]:
     """Numbers quoted in the paper's text (published.yaml 'text', 'nonlinear_text') and
     diagnostics without a published value ('extra.*'), all from the artefacts."""
-    import numpy as np
-
-    from .energy import base_flow_energy
 
     def load(name):
         return read_h5(artefacts[name])[0]
@@ -184,7 +161,7 @@ def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]
                             ("cfd_lqr_m10000",
                              "text.large_perturbation_lqr_state_energy_underestimate", -1)):
         run = load(name)
-        i = _peak_index(run["E_mesh"], run["t"], window)
+        i = peak_index(run["t"], run["E_mesh"], window)
         ratio = run["E_states"][i] / run["E_mesh"][i] - 1.0
         values[key] = float(abs(ratio) if sign > 0 else -ratio)
     # the large OL run follows the linear one (scaled to its E(0)) to 10 % until ...
@@ -194,8 +171,7 @@ def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]
     values["nonlinear_text.ol_large_agreement_until"] = float(run["t"][apart[0]]) if apart.size \
         else math.nan
     run = load("cfd_ol_m5625")
-    values["nonlinear_text.lqg_5625_ol_reference_peak"] = float(
-        run["E_mesh"][_peak_index(run["E_mesh"], run["t"], window)])
+    values["nonlinear_text.lqg_5625_ol_reference_peak"] = peak(run["t"], run["E_mesh"], window)[0]
     lqe_data = load("lqe")
     values["extra.theta_error"] = float(lqe_data["theta_error"])
     values["extra.t_error"] = float(lqe_data["t_error"])

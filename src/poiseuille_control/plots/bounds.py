@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
-from .common import save, titled_figure
+from .common import plt, save, titled_figure
 
 
 def _by_N(data: dict) -> list[tuple[int, dict]]:
@@ -42,10 +44,6 @@ def figure2(data: dict, stem) -> None:
 
 def figure_lqe_sweep(data: dict, stem) -> None:
     """Beyond the paper: theta_Est and the slowest estimator pole against s, several N."""
-    import json
-
-    from .common import plt
-
     fig, axes = plt.subplots(2, 1, figsize=(8.0, 7.5), sharex=True)
     fig.suptitle("LQE estimated energy bound θ_Est (peak E_est from X_worst, zero initial\n"
                  "estimates) and slowest estimator pole vs s", fontsize=10)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -54,8 +55,6 @@ def caption(name: str, **fields) -> str:
 
 def titled_figure(name: str, nrows: int = 1, figsize=(8.0, 5.5), **fields):
     """A figure whose title is the paper's caption, wrapped to the figure width."""
-    import textwrap
-
     fig, axes = plt.subplots(nrows, 1, figsize=figsize, squeeze=False)
     fig.suptitle("\n".join(textwrap.wrap(caption(name, **fields), 90)), fontsize=10)
     return fig, axes[:, 0]
