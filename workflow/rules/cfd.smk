@@ -4,21 +4,22 @@ CFD = config["cfd"]
 CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
 
 
-def cfd_inputs(wildcards):
+def cfd_inputs(system):
+    """The artefacts a CFD run of ``system`` (ol, lqr, lqg) reads."""
     prod = f"N{N_PROD}"
     inputs = {
         "model_path": f"{RESULTS}/models/{prod}.h5",
         "reference_path": f"{RESULTS}/bounds/open_loop_{prod}.h5",
     }
-    if wildcards.system == "ol":
+    if system == "ol":
         inputs["bound_path"] = f"{RESULTS}/bounds/open_loop_{prod}.h5"
-    elif wildcards.system == "lqr":
+    elif system == "lqr":
         inputs["bound_path"] = f"{RESULTS}/bounds/lqr_{prod}.h5"
     else:
-        inputs["bound_path"] = lqg_initial_condition(type("W", (), {"N": N_PROD}))
-    if wildcards.system in ("lqr", "lqg"):
+        inputs["bound_path"] = lqg_initial_condition(N_PROD)
+    if system in ("lqr", "lqg"):
         inputs["lqr_path"] = f"{RESULTS}/synthesis/lqr_{prod}.h5"
-    if wildcards.system in ("ol", "lqg"):
+    if system in ("ol", "lqg"):
         inputs["lqe_path"] = f"{RESULTS}/synthesis/lqe_{LQE_KIND}_{prod}.h5"
     return inputs
 
@@ -35,7 +36,7 @@ CFD_RUN_PARAMS = dict(
 
 rule cfd_run:
     input:
-        unpack(cfd_inputs),
+        unpack(lambda wc: cfd_inputs(wc.system)),
     output:
         output=f"{RESULTS}/cfd/{{system}}_m{{m}}.h5",
     wildcard_constraints:
@@ -60,7 +61,7 @@ rule cfd_run:
 
 rule cfd_grid_study:
     input:
-        unpack(lambda wc: cfd_inputs(type("W", (), {"system": "ol"}))),
+        **cfd_inputs("ol"),
     output:
         output=f"{RESULTS}/cfd/convergence/grid{{i}}.h5",
     wildcard_constraints:
@@ -123,36 +124,3 @@ rule cfd_grid_convergence_table:
         f"{RESULTS}/benchmarks/cfd_grid_convergence.tsv",
     script:
         "../scripts/stage.py"
-
-
-CFD_FIGURES = {
-    "fig16": ("ol", 10000, f"{RESULTS}/linsim/lqe_{LQE_KIND}_N{N_PROD}.h5"),
-    "fig17": ("lqr", 10000, f"{RESULTS}/linsim/lqr_N{N_PROD}.h5"),
-    "fig18": ("lqg", 10000, f"{RESULTS}/linsim/lqg_N{N_PROD}.h5"),
-    "fig19": ("lqg", 5625, f"{RESULTS}/linsim/lqg_N{N_PROD}.h5"),
-}
-
-for _name, (_system, _m, _linear) in CFD_FIGURES.items():
-
-    rule:
-        name:
-            _name
-        input:
-            run=f"{RESULTS}/cfd/{_system}_m{_m}.h5",
-            linear=_linear,
-        output:
-            output_png=report(
-                f"{RESULTS}/figures/{_name}.png",
-                caption=f"../report/{_name}.rst",
-                category="Figures",
-            ),
-            output_pdf=f"{RESULTS}/figures/{_name}.pdf",
-        params:
-            stage="figure_stage",
-            figure=_name,
-        log:
-            f"{RESULTS}/logs/{_name}.log",
-        benchmark:
-            f"{RESULTS}/benchmarks/{_name}.tsv",
-        script:
-            "../scripts/stage.py"

@@ -31,7 +31,7 @@ CASE = config["case"]
 N_PROD = config["N"]["production"]
 LQE_KIND = config["lqe"]["process_noise"]
 LQE_KINDS = sorted({LQE_KIND, config["lqe"]["compare_with"]})
-FIGURES_LINEAR = [f"fig{n:02d}" for n in range(1, 16)]
+FIGURES = [f"fig{n:02d}" for n in range(1, 20)] + ["fig_lqe_sweep"]
 
 
 def figure_files(names):
@@ -39,14 +39,13 @@ def figure_files(names):
 
 
 def all_targets():
-    targets = figure_files(FIGURES_LINEAR + ["fig_lqe_sweep"])
-    targets += figure_files(["fig16", "fig17", "fig18", "fig19"])
+    targets = figure_files(FIGURES)
     tables = ("table1", "table2", "table3", "text", "cfd_grid_convergence")
     targets += [f"{RESULTS}/tables/{t}.{ext}" for t in tables for ext in ("csv", "md")]
     return targets + [f"{RESULTS}/tables/summary.md"]
 
 
-def lqg_initial_condition(wildcards):
-    if config["lqg"]["initial_condition"] == "lqr":
-        return f"{RESULTS}/bounds/lqr_N{wildcards.N}.h5"
-    return f"{RESULTS}/bounds/open_loop_N{wildcards.N}.h5"
+def lqg_initial_condition(N):
+    """The bound artefact whose X_worst starts the LQG runs (config lqg.initial_condition)."""
+    system = "lqr" if config["lqg"]["initial_condition"] == "lqr" else "open_loop"
+    return f"{RESULTS}/bounds/{system}_N{N}.h5"

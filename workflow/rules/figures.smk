@@ -1,4 +1,4 @@
-# Figures 1-15, one rule per figure; each reads only the artefacts it shows.
+# Figures 1-19 (and the LQE s sweep), one rule per figure; each reads only what it shows.
 
 
 def figure_rule_inputs(name):
@@ -19,13 +19,18 @@ def figure_rule_inputs(name):
         "fig13": {kind: f"{linsim}/lqe_{kind}_N{N_PROD}.h5" for kind in LQE_KINDS},
         "fig14": {f"N{n}": f"{linsim}/lqe_{LQE_KIND}_N{n}.h5" for n in config["N"]["lqe_linear"]},
         "fig15": {"lqg": f"{linsim}/lqg_N{N_PROD}.h5"},
+        "fig16": {"run": f"{RESULTS}/cfd/ol_m10000.h5",
+                  "linear": f"{linsim}/lqe_{LQE_KIND}_N{N_PROD}.h5"},
+        "fig17": {"run": f"{RESULTS}/cfd/lqr_m10000.h5", "linear": f"{linsim}/lqr_N{N_PROD}.h5"},
+        "fig18": {"run": f"{RESULTS}/cfd/lqg_m10000.h5", "linear": f"{linsim}/lqg_N{N_PROD}.h5"},
+        "fig19": {"run": f"{RESULTS}/cfd/lqg_m5625.h5", "linear": f"{linsim}/lqg_N{N_PROD}.h5"},
         "fig_lqe_sweep": {f"N{n}": f"{RESULTS}/synthesis/lqe_sweep_N{n}.h5"
-                      for n in config["lqe"]["N_sweep"]},
+                          for n in config["lqe"]["N_sweep"]},
     }
     return table[name]
 
 
-for _name in FIGURES_LINEAR + ["fig_lqe_sweep"]:
+for _name in FIGURES:
 
     rule:
         name:

@@ -67,7 +67,7 @@ rule linsim_lqg:
         model_path=f"{RESULTS}/models/N{{N}}.h5",
         lqe_path=f"{RESULTS}/synthesis/lqe_{LQE_KIND}_N{{N}}.h5",
         lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
-        bound_path=lqg_initial_condition,
+        bound_path=lambda wc: lqg_initial_condition(wc.N),
     output:
         output=f"{RESULTS}/linsim/lqg_N{{N}}.h5",
     params:
