@@ -58,29 +58,56 @@ def test_every_state_satisfies_the_boundary_conditions():
     np.testing.assert_allclose(walls["w"], 0, atol=1e-10)
 
 
-@pytest.mark.parametrize("alpha,beta,R", [(0.0, 2.044, 5000.0), (1.0, 0.7, 800.0)])
-def test_orr_sommerfeld_and_squire_equations_hold_at_collocation_points(alpha, beta, R):
-    """dx/dt = A x + B u reproduces eq. 3 in v-eta form at the collocation points."""
-    m = build_model(FlowParameters(alpha, beta, R, 24))
-    x, u = random_state(m), RNG.standard_normal(2) + 1j * RNG.standard_normal(2)
-    xdot = m.A @ x + m.B @ u
+def equation_residuals(m, x, u, y):
+    """Residuals of the OS and Squire equations (eq. 3 in v-eta form) at points y, computed
+    with numpy.polynomial.chebyshev from the paper-state coefficients."""
+    alpha, beta, R = m.params.alpha, m.params.beta, m.params.reynolds
     k2 = alpha**2 + beta**2
-    y = m.orr_sommerfeld_points
-    f, fdot = m.profiles(x, y, 4), m.profiles(xdot, y, 4)
-    lhs = fdot["d2v"] - k2 * fdot["v"]
-    lap = f["d2v"] - k2 * f["v"]
-    rhs = -1j * alpha * (1 - y**2) * lap - 2j * alpha * f["v"]
-    rhs += (f["d4v"] - 2 * k2 * f["d2v"] + k2**2 * f["v"]) / R
-    np.testing.assert_allclose(lhs, rhs, rtol=1e-9, atol=1e-9 * np.abs(rhs).max())
-    np.testing.assert_allclose(xdot[m.layout.wall], u, atol=1e-14)
+    xdot = m.A @ x + m.B @ u
+    v, vdot = m.velocity_map @ x, m.velocity_map @ xdot
+    eta, etadot = m.vorticity_map @ x, m.vorticity_map @ xdot
 
-    y = m.squire_points
-    f, fdot = m.profiles(x, y, 2), m.profiles(xdot, y, 2)
-    eta_coeff = m.vorticity_map @ x
-    d2eta = C.chebval(y, C.chebder(eta_coeff, 2))
-    rhs = -1j * alpha * (1 - y**2) * f["eta"] + (d2eta - k2 * f["eta"]) / R
-    rhs += -1j * beta * (-2 * y) * f["v"]
-    np.testing.assert_allclose(fdot["eta"], rhs, rtol=1e-9, atol=1e-9 * np.abs(rhs).max())
+    def d(c, p):
+        return C.chebval(y, C.chebder(c, p)) if p else C.chebval(y, c)
+
+    U, dU = 1 - y**2, -2 * y
+    lap = d(v, 2) - k2 * d(v, 0)
+    os_lhs = d(vdot, 2) - k2 * d(vdot, 0)
+    os_rhs = -1j * alpha * U * lap - 2j * alpha * d(v, 0)
+    os_rhs += (d(v, 4) - 2 * k2 * d(v, 2) + k2**2 * d(v, 0)) / R
+    sq_rhs = -1j * alpha * U * d(eta, 0) + (d(eta, 2) - k2 * d(eta, 0)) / R
+    sq_rhs += -1j * beta * dU * d(v, 0)
+    return os_lhs - os_rhs, d(etadot, 0) - sq_rhs, np.abs(os_rhs).max(), np.abs(sq_rhs).max()
+
+
+@pytest.mark.parametrize("discretisation", ["collocation", "paper-points"])
+@pytest.mark.parametrize("alpha,beta,R", [(0.0, 2.044, 5000.0), (1.0, 0.7, 800.0)])
+def test_collocation_equations_hold_at_their_points(alpha, beta, R, discretisation):
+    """The strong-form options satisfy eq. 3 (v-eta form) exactly at their collocation points."""
+    m = build_model(FlowParameters(alpha, beta, R, 24), discretisation=discretisation)
+    x, u = random_state(m), RNG.standard_normal(2) + 1j * RNG.standard_normal(2)
+    os_res, _, os_scale, _ = equation_residuals(m, x, u, m.orr_sommerfeld_points)
+    _, sq_res, _, sq_scale = equation_residuals(m, x, u, m.squire_points)
+    np.testing.assert_allclose(os_res, 0, atol=1e-9 * os_scale)
+    np.testing.assert_allclose(sq_res, 0, atol=1e-9 * sq_scale)
+    np.testing.assert_allclose((m.A @ x + m.B @ u)[m.layout.wall], u, atol=1e-14)
+
+
+@pytest.mark.parametrize("alpha,beta,R", [(0.0, 2.044, 5000.0), (1.0, 0.7, 800.0), (2.0, 0, 500)])
+def test_galerkin_residual_is_orthogonal_to_the_test_space(alpha, beta, R):
+    """Galerkin (default): the OS residual is L2-orthogonal to every clamped polynomial of
+    degree <= N and the Squire residual to every Dirichlet one, for any state and input."""
+    N = 24
+    m = build_model(FlowParameters(alpha, beta, R, N))
+    x, u = random_state(m), RNG.standard_normal(2) + 1j * RNG.standard_normal(2)
+    y, w = np.polynomial.legendre.leggauss(2 * N)
+    os_res, sq_res, os_scale, sq_scale = equation_residuals(m, x, u, y)
+    # (1 - y^2)^2 y^j and (1 - y^2) y^j span the clamped and Dirichlet test spaces.
+    clamped = np.vander(y, N - 3, increasing=True).T * (1 - y**2) ** 2
+    dirichlet = np.vander(y, N - 1, increasing=True).T * (1 - y**2)
+    np.testing.assert_allclose(clamped @ (w * os_res), 0, atol=1e-10 * os_scale)
+    np.testing.assert_allclose(dirichlet @ (w * sq_res), 0, atol=1e-10 * sq_scale)
+    assert np.abs(os_res).max() > 1e-6 * os_scale  # not a strong-form solution: the test can fail
 
 
 def test_shear_stress_outputs_are_the_rates_over_R():

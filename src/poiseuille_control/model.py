@@ -37,11 +37,13 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.polynomial.legendre import leggauss
 from numpy.typing import NDArray
 
 from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
 
 OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
+DISCRETISATIONS = ("galerkin", "collocation", "paper-points")
 
 
 @dataclass(frozen=True)
@@ -183,6 +185,7 @@ class PlantModel:
     squire_points: NDArray[np.float64]
     outputs: str
     shear_stress: bool = False
+    discretisation: str = "galerkin"
 
     @property
     def layout(self) -> StateLayout:
@@ -255,35 +258,116 @@ class PlantModel:
         return np.vstack([v_rows, eta_rows])
 
 
-def _assemble(
-    params: FlowParameters, G_v: NDArray, G_eta: NDArray
-) -> tuple[NDArray, NDArray, dict[str, NDArray], NDArray, NDArray]:
-    """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x."""
+@dataclass(frozen=True)
+class WeakForms:
+    """M_os x' = L_os x and M_sq x' = L_sq x: the Orr-Sommerfeld rows (test functions or
+    points in the velocity block) and the Squire rows (vorticity block), over all states."""
+
+    os_mass: NDArray
+    os_rhs: NDArray
+    sq_mass: NDArray
+    sq_rhs: NDArray
+    os_points: NDArray[np.float64]
+    sq_points: NDArray[np.float64]
+
+
+def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray) -> WeakForms:
+    """Galerkin projection in the energy inner product (test space = trial space).
+
+    The OS equation is multiplied by the clamped trial functions psi_m and the Squire equation
+    by the Dirichlet ones chi_m, then integrated over y; integration by parts (the boundary
+    terms vanish because psi = Dpsi = chi = 0 at the walls) leaves at most second derivatives:
+
+        int psi (D^2 - k^2) v'  = -int (Dpsi Dv' + k^2 psi v')
+        int psi (D^2 - k^2)^2 v =  int (D^2 - k^2) psi (D^2 - k^2) v
+        int chi D^2 eta         = -int Dchi Deta
+
+    -OS mass + Squire mass is 8 k^2 Q on the interior states, so x^H M x' = 8 k^2 <x, L x>_E
+    exactly: the discrete operator is the energy-orthogonal compression of the continuous one,
+    and its numerical abscissa in the energy norm is bounded by the continuous one (the
+    Reynolds-Orr inequality, max|U'|/2 = 1 for U = 1 - y^2).  Gauss-Legendre with N + 3 nodes
+    integrates every product (degree <= 2N + 2) exactly.
+    """
     N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
     layout = StateLayout(N)
+    nodes, weights = leggauss(N + 3)
+    T = derivative_values(nodes, N, 2)
+    U, dU, d2U = 1.0 - nodes**2, -2.0 * nodes, -2.0
+    V = [T[p] @ G_v for p in range(3)]  # trial v, Dv, D^2v (wall-velocity functions included)
+    H = [T[p] @ G_eta for p in range(3)]
+    psi = [Vp[:, layout.velocity] for Vp in V]  # clamped test functions
+    chi = [Hp[:, layout.vorticity] for Hp in H]  # Dirichlet test functions
 
-    y_os = gauss_lobatto_points(N - 2)[1:-1]
-    T = derivative_values(y_os, N, 4)
-    U, d2U = (1.0 - y_os**2)[:, None], -2.0
+    def integral(test: NDArray, trial: NDArray, factor: NDArray | float = 1.0) -> NDArray:
+        return test.T @ ((weights * factor)[:, None] * trial)
+
+    os_mass = -(integral(psi[1], V[1]) + k2 * integral(psi[0], V[0]))
+    laplacian = V[2] - k2 * V[0]
+    os_rhs = (
+        -1j * alpha * integral(psi[0], laplacian, U)
+        + 1j * alpha * d2U * integral(psi[0], V[0])
+        + integral(psi[2] - k2 * psi[0], laplacian) / R
+    )
+    sq_mass = integral(chi[0], H[0])[:, layout.vorticity]
+    sq_rhs = (
+        -1j * alpha * integral(chi[0], H[0], U)
+        - (integral(chi[1], H[1]) + k2 * integral(chi[0], H[0])) / R
+        - 1j * beta * integral(chi[0], V[0], dU)
+    )
+    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes)
+
+
+def _collocation(params: FlowParameters, G_v: NDArray, G_eta: NDArray, os_points: NDArray
+                 ) -> WeakForms:
+    """Strong form: OS at ``os_points`` (N - 3 interior points), Squire at cos(pi k/N)."""
+    N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
+    T = derivative_values(os_points, N, 4)
+    U, d2U = (1.0 - os_points**2)[:, None], -2.0
     laplacian = T[2] - k2 * T[0]
     biharmonic = T[4] - 2.0 * k2 * T[2] + k2**2 * T[0]
     os_mass = laplacian @ G_v
     os_rhs = (-1j * alpha * U * laplacian + 1j * alpha * d2U * T[0] + biharmonic / R) @ G_v
-    os_mass_lu = sla.lu_factor(os_mass[:, layout.velocity])
 
     y_sq = gauss_lobatto_points(N)[1:-1]
     S = derivative_values(y_sq, N, 2)
     U_sq, dU_sq = (1.0 - y_sq**2)[:, None], (-2.0 * y_sq)[:, None]
-    sq_mass = (S[0] @ G_eta)[:, layout.vorticity]
+    sq_mass = (S[0] @ G_eta)[:, StateLayout(N).vorticity]
     sq_rhs = (-1j * alpha * U_sq * S[0] + (S[2] - k2 * S[0]) / R) @ G_eta
     sq_rhs = sq_rhs - 1j * beta * dU_sq * (S[0] @ G_v)
+    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, os_points, y_sq)
+
+
+def _weak_forms(params: FlowParameters, discretisation: str, G_v: NDArray, G_eta: NDArray
+                ) -> WeakForms:
+    N = params.N
+    if discretisation == "galerkin":
+        return _galerkin(params, G_v, G_eta)
+    if discretisation == "collocation":
+        return _collocation(params, G_v, G_eta, gauss_lobatto_points(N - 2)[1:-1])
+    if discretisation == "paper-points":
+        return _collocation(params, G_v, G_eta, gauss_lobatto_points(N)[2:-2])
+    raise ValueError(f"discretisation must be one of {DISCRETISATIONS}, got {discretisation!r}")
+
+
+def _assemble(
+    params: FlowParameters, G_v: NDArray, G_eta: NDArray, discretisation: str
+) -> tuple[NDArray, NDArray, dict[str, NDArray], WeakForms]:
+    """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x.
+
+    The wall velocities are states whose rates are the inputs, so the wall columns of the OS
+    mass matrix move to the input side: M_v a' + M_wall u = L x.
+    """
+    N, alpha, beta, k2 = params.N, params.alpha, params.beta, params.k2
+    layout = StateLayout(N)
+    forms = _weak_forms(params, discretisation, G_v, G_eta)
+    os_mass_lu = sla.lu_factor(forms.os_mass[:, layout.velocity])
 
     n = layout.size
     A = np.zeros((n, n), dtype=complex)
-    A[layout.velocity] = sla.lu_solve(os_mass_lu, os_rhs)
-    A[layout.vorticity] = np.linalg.solve(sq_mass, sq_rhs)
+    A[layout.velocity] = sla.lu_solve(os_mass_lu, forms.os_rhs)
+    A[layout.vorticity] = np.linalg.solve(forms.sq_mass, forms.sq_rhs)
     B = np.zeros((n, 2), dtype=complex)
-    B[layout.velocity] = -sla.lu_solve(os_mass_lu, os_mass[:, layout.wall])
+    B[layout.velocity] = -sla.lu_solve(os_mass_lu, forms.os_mass[:, layout.wall])
     B[layout.wall] = np.eye(2)
 
     wall = wall_derivative_values(N, 2)
@@ -292,11 +376,14 @@ def _assemble(
         "streamwise": 1j * (alpha * d2v_wall - beta * deta_wall) / k2,
         "spanwise": 1j * (beta * d2v_wall + alpha * deta_wall) / k2,
     }
-    return A, B, shear, y_os, y_sq
+    return A, B, shear, forms
 
 
 def build_model(
-    params: FlowParameters, outputs: str = "streamwise", shear_stress: bool = False
+    params: FlowParameters,
+    outputs: str = "streamwise",
+    shear_stress: bool = False,
+    discretisation: str = "galerkin",
 ) -> PlantModel:
     """Assemble the complex plant model of eq. 5 for any alpha, beta, R and N >= 8.
 
@@ -312,7 +399,7 @@ def build_model(
         raise ValueError(f"outputs must be one of {OUTPUT_CHOICES}, got {outputs!r}")
     N, layout = params.N, StateLayout(params.N)
     G_v, G_eta = internal_velocity_map(N), internal_vorticity_map(N)
-    A_g, B_g, shear, y_os, y_sq = _assemble(params, G_v, G_eta)
+    A_g, B_g, shear, forms = _assemble(params, G_v, G_eta, discretisation)
     if outputs == "both":
         C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
     else:
@@ -330,10 +417,11 @@ def build_model(
         B_internal=B_g,
         C_internal=C_g.astype(complex),
         to_paper=to_paper,
-        orr_sommerfeld_points=y_os,
-        squire_points=y_sq,
+        orr_sommerfeld_points=forms.os_points,
+        squire_points=forms.sq_points,
         outputs=outputs,
         shear_stress=bool(shear_stress),
+        discretisation=discretisation,
     )
 
 
