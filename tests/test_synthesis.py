@@ -43,9 +43,19 @@ def test_lqr_residual_and_structure():
     m = paper_model(30)
     reg = lqr(m, 128.0)
     assert reg.riccati.residual < synthesis.LQR_RESIDUAL_MAX
-    assert set(reg.riccati.residuals) == {"scipy", "slycot"}
+    assert set(reg.riccati.residuals) == {"scipy"}  # accepted: slycot is only a fallback
     np.testing.assert_allclose(real_form(reg.K_complex), reg.K, atol=1e-9 * abs(reg.K).max())
     assert np.all(np.linalg.eigvals(real_form(m.A) - real_form(m.B) @ reg.K).real < 0)
+
+
+def test_second_solver_is_a_fallback_when_the_first_fails_the_check(monkeypatch):
+    def inaccurate(A, B, Q, R):
+        return 1e-3 * np.eye(2 * len(A))
+
+    monkeypatch.setitem(synthesis._SOLVER_FUNCTIONS, "scipy", inaccurate)
+    reg = lqr(paper_model(20), 128.0)
+    assert reg.riccati.solver == "slycot"
+    assert reg.riccati.residuals["scipy"] > synthesis.LQR_RESIDUAL_MAX > reg.riccati.residual
 
 
 def test_inaccurate_solution_is_an_error_naming_r_and_N(monkeypatch):

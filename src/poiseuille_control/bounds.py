@@ -34,8 +34,10 @@ from .energy import energy_factor
 # Beyond this condition number of R the eigenvector form loses too many digits.
 EIGENBASIS_CONDITION_LIMIT = 1e10
 SCAN_POINTS_PER_DECADE = 10
-MIN_LINEAR_POINTS = 40
-REFINED_BRACKETS = 3
+MIN_LINEAR_POINTS = 60
+MAX_LINEAR_POINTS = 20000
+POINTS_PER_PERIOD = 6
+HORIZON_DOUBLINGS = 200
 # A mode whose contribution to the propagator is below this (relative) is dropped at time t.
 NEGLIGIBLE = 1e-17
 
@@ -84,12 +86,26 @@ class TransientBound:
     def _mode_weights(self) -> NDArray:
         return np.linalg.norm(self._R, axis=0) * np.linalg.norm(self._R_inv, axis=1)
 
+    @cached_property
+    def numerical_abscissa(self) -> float:
+        """omega = max eig of the Hermitian part of Q^1/2 A Q^-1/2: d ln E/dt <= 2 omega.
+
+        It gives the rigorous growth bound epsilon(t + h) <= epsilon(t) e^{2 omega h} that the
+        search uses to skip early times and to decide which local maxima to refine.
+        """
+        A_tilde = self._A_tilde
+        if A_tilde is None:
+            A_tilde = (self._R * self.eigenvalues[None, :]) @ self._R_inv
+        return float(sla.eigvalsh(0.5 * (A_tilde + A_tilde.conj().T), check_finite=False)[-1])
+
     def epsilon(self, t: float | NDArray) -> float | NDArray:
-        """Synchronic transient energy bound epsilon(t) (eq. 20), scalar or array of t."""
+        """Synchronic transient energy bound epsilon(t) (eq. 20), scalar or array of t.
+
+        sigma_max^2(Phi) is the largest eigenvalue of the k x k Gram matrix Phi Phi^H: the
+        same number as the SVD's to round-off relative to epsilon, at a third of the cost.
+        """
         times = np.atleast_1d(np.asarray(t, dtype=float))
-        values = np.array(
-            [sla.svdvals(self._propagator_rows(ti), check_finite=False)[0] ** 2 for ti in times]
-        )
+        values = np.array([_largest_gram_eigenvalue(self._propagator_rows(ti)) for ti in times])
         return float(values[0]) if np.ndim(t) == 0 else values
 
     def frobenius_bounds(self, t: float | NDArray) -> tuple[NDArray, NDArray]:
@@ -113,15 +129,46 @@ class TransientBound:
             x = vecs[:, -1] @ parts
         return x / np.linalg.norm(self._factor @ x)
 
+    def horizon(self) -> float:
+        """A time T with epsilon(T) < 1, found by doubling: nothing after T beats [0, T].
+
+        Rigorous whatever the conditioning: e^{A(jT + s)} = (e^{AT})^j e^{As} and the norm is
+        sub-multiplicative, so epsilon(jT + s) <= epsilon(T)^j epsilon(s) < max_[0,T] epsilon.
+        """
+        T = 1.0 / max(-self.eigenvalues.real.max(), 1e-300)
+        T = min(T, 1.0 / max(np.abs(self.eigenvalues).min(), 1e-300))
+        for _ in range(HORIZON_DOUBLINGS):
+            if self.epsilon(T) < 1.0:
+                return T
+            T *= 2.0
+        raise RuntimeError(f"epsilon(t) did not fall below 1 by t = {T:.4g}")
+
     def search(self, t_scan: NDArray | None = None) -> TransientBound:
-        """Find theta = max_t epsilon(t) (eq. 21), t_max and x_worst; returns self."""
-        t_scan = self.scan_times() if t_scan is None else np.asarray(t_scan, dtype=float)
-        eps_scan = self.epsilon(t_scan)
+        """Find theta = max_t epsilon(t) (eq. 21), t_max and x_worst; returns self.
+
+        Scan [0, T] (T from :meth:`horizon`) finely enough to resolve the oscillations of
+        epsilon(t) for alpha != 0, then refine by golden-section search every sampled local
+        maximum that the growth bound does not rule out, best first.
+        """
+        omega = self.numerical_abscissa
+        if omega <= 0:  # energy never grows (Q-normal-like): theta = epsilon(0) = 1
+            self.theta, self.t_max = 1.0, 0.0
+            self.x_worst = self.worst_initial_condition(0.0)
+            return self
+        if t_scan is None:
+            t_scan, eps_scan = self._scan(self.horizon(), omega)
+        else:
+            t_scan = np.asarray(t_scan, dtype=float)
+            eps_scan = self.epsilon(t_scan)
         best_t, best_eps = 0.0, 1.0  # epsilon(0) = 1
         interior = np.flatnonzero(
             (eps_scan[1:-1] >= eps_scan[:-2]) & (eps_scan[1:-1] >= eps_scan[2:])
         ) + 1
-        for i in interior[np.argsort(eps_scan[interior])[::-1][:REFINED_BRACKETS]]:
+        for i in interior[np.argsort(eps_scan[interior])[::-1]]:
+            # max over [t_i-1, t_i+1] <= eps(t_i-1) e^{2 omega (t_i+1 - t_i-1)}
+            reachable = eps_scan[i - 1] * math.exp(2 * omega * (t_scan[i + 1] - t_scan[i - 1]))
+            if reachable <= best_eps:
+                continue
             t_opt, eps_opt = self._golden(t_scan[i - 1], t_scan[i], t_scan[i + 1], eps_scan[i])
             if eps_opt > best_eps:
                 best_t, best_eps = t_opt, eps_opt
@@ -132,6 +179,34 @@ class TransientBound:
         self.theta, self.t_max = best_eps, best_t
         self.x_worst = self.worst_initial_condition(best_t)
         return self
+
+    def _scan(self, horizon: float, omega: float) -> tuple[NDArray, NDArray]:
+        """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations first,
+        then logarithmic points at early times only where the growth bound e^{2 omega t}
+        still exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere)."""
+        t_lin = self._linear_times(horizon)
+        eps_lin = self.epsilon(t_lin)
+        t_skip = math.log(max(eps_lin.max(), 1.0)) / (2 * omega)
+        fastest = np.abs(self.eigenvalues).max()
+        t_lo = max(1e-3 / fastest, t_skip)
+        t_log = np.empty(0)
+        if t_lo < t_lin[1]:
+            n_log = int(SCAN_POINTS_PER_DECADE * math.log10(t_lin[1] / t_lo)) + 2
+            t_log = np.geomspace(t_lo, t_lin[1], n_log)[:-1]
+        t = np.concatenate([[0.0], t_log, t_lin[1:]])
+        eps = np.concatenate([[1.0], self.epsilon(t_log), eps_lin[1:]])
+        return t, eps
+
+    def _linear_times(self, horizon: float) -> NDArray[np.float64]:
+        """Uniform grid on [0, horizon], at least POINTS_PER_PERIOD points per period of the
+        fastest beat 2 pi / (max - min Im lambda) among the modes that are not damped by
+        1e-8 within a tenth of the horizon."""
+        rates = -self.eigenvalues.real
+        alive = rates * (0.1 * horizon) < math.log(1e8)
+        omega = np.ptp(self.eigenvalues.imag[alive]) if alive.sum() > 1 else 0.0
+        n_lin = int(omega * horizon / (2 * np.pi) * POINTS_PER_PERIOD)
+        n_lin = int(min(MAX_LINEAR_POINTS, max(MIN_LINEAR_POINTS, n_lin)))
+        return np.linspace(0.0, horizon, n_lin)
 
     def _golden(self, a: float, b: float, c: float, eps_b: float) -> tuple[float, float]:
         def negative_epsilon(t: float) -> float:
@@ -147,26 +222,18 @@ class TransientBound:
             return b, eps_b
         return float(result.x), float(-result.fun)
 
-    def scan_times(self) -> NDArray[np.float64]:
-        """Time grid covering every scale of epsilon(t): from the fastest to the slowest mode.
 
-        Upper end: epsilon(t) <= cond(R)^2 exp(2 max Re(lambda) t), which is below
-        epsilon(0) = 1 after ln(cond^2) / (2 |max Re lambda|).  The linear part resolves
-        oscillations at the largest frequency of the modes still alive at mid-horizon.
-        """
-        rates = -self.eigenvalues.real
-        slowest = rates.min()
-        fastest = np.abs(self.eigenvalues).max()
-        kappa = np.linalg.cond(self._R) if self._A_tilde is None else 1e8
-        horizon = max(math.log(max(kappa, math.e) ** 2) / (2 * slowest), 10.0 / fastest)
-        t_lo = 1e-3 / fastest
-        n_log = int(SCAN_POINTS_PER_DECADE * math.log10(horizon / t_lo)) + 2
-        t_log = np.geomspace(t_lo, horizon, n_log)
-        alive = rates < 20.0 / horizon
-        omega = np.ptp(self.eigenvalues.imag[alive]) if alive.sum() > 1 else 0.0
-        n_lin = int(min(2000, max(MIN_LINEAR_POINTS, 8 * omega * horizon / np.pi)))
-        t_lin = np.linspace(0.0, horizon, n_lin)
-        return np.unique(np.concatenate([[0.0], t_log, t_lin]))
+def _largest_gram_eigenvalue(Phi: NDArray) -> float:
+    """sigma_max^2(Phi) as the top eigenvalue of the smaller Gram matrix."""
+    G = Phi @ Phi.conj().T if Phi.shape[0] <= Phi.shape[1] else Phi.conj().T @ Phi
+    k = G.shape[0]
+    try:
+        return float(
+            sla.eigh(G, eigvals_only=True, subset_by_index=[k - 1, k - 1], driver="evr",
+                     check_finite=False)[0]
+        )
+    except np.linalg.LinAlgError:  # LAPACK's MRRR can fail to converge: the SVD does not
+        return float(sla.svdvals(Phi, check_finite=False)[0] ** 2)
 
 
 def _upper_factor(Q: NDArray | None, factor: NDArray | None, n: int) -> NDArray:

@@ -70,13 +70,16 @@ _SOLVER_FUNCTIONS: dict[str, Callable] = {"scipy": _scipy_care, "slycot": _slyco
 
 
 def solve_care(
-    A: NDArray, B: NDArray, Q: NDArray, R: NDArray, solvers: Sequence[str] = SOLVERS
+    A: NDArray, B: NDArray, Q: NDArray, R: NDArray, solvers: Sequence[str] = SOLVERS,
+    accept: float | None = None,
 ) -> RiccatiSolution:
     """Solve A^T P + P A - P B R^-1 B^T P + Q = 0 (eq. 7) with every solver; keep the best.
 
     A complex (A, B, Q, R) is read as the complex-linear system whose real-split form is
     meant; P is always returned for the real-split system, and the residual is evaluated
-    there.  A solver that fails is recorded with an infinite residual.
+    there.  A solver that fails is recorded with an infinite residual.  With ``accept``, the
+    solvers are tried in order and the first whose residual is below it is kept: the later
+    ones run only as fallbacks.
     """
     matrices = [np.asarray(M) for M in (A, B, Q, R)]
     if any(np.iscomplexobj(M) for M in matrices):
@@ -101,6 +104,8 @@ def solve_care(
         residuals[name] = res
         if np.isfinite(res) and (best is None or res < best[0]):
             best = (res, name, P)
+        if accept is not None and res < accept:
+            break  # the next solver is a fallback, not a second opinion
     if best is None:
         raise RiccatiAccuracyError(f"every Riccati solver failed: {errors}")
     return RiccatiSolution(P=best[2], residual=best[0], solver=best[1], residuals=residuals)
@@ -155,7 +160,7 @@ def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regula
     _positive_weight("control weight r", r)
     Q = energy_matrix(model, "internal").astype(complex)
     R = (r**2 * np.eye(2)).astype(complex)
-    solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers)
+    solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers, LQR_RESIDUAL_MAX)
     _require_residual(solution, LQR_RESIDUAL_MAX, f"LQR for r = {r:g}, N = {model.params.N}")
     P = _to_paper_basis(model, solution.P)
     A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)
@@ -221,7 +226,7 @@ def lqe(
     C_cp = model.C_internal @ T_inv
     W = process_noise(model, process_noise_kind).astype(complex)
     V = s * np.eye(C_cp.shape[0], dtype=complex)
-    solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers)
+    solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers, LQE_RESIDUAL_MAX)
     _require_residual(solution, LQE_RESIDUAL_MAX, f"LQE for s = {s:g}, N = {model.params.N}")
     L_cp = complex_form(solution.P) @ C_cp.conj().T / s
     L_internal = T_inv @ L_cp
