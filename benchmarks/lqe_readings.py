@@ -53,7 +53,7 @@ from poiseuille_control.synthesis import (
     solve_care,
 )
 
-PUBLISHED = Path(__file__).resolve().parents[2] / "shared" / "paper" / "published.yaml"
+PUBLISHED = Path(__file__).resolve().parents[1] / "data" / "published.yaml"
 ALPHA, BETA, REYNOLDS = 0.0, 2.044, 5000.0
 R_WEIGHT, S_WEIGHT = 128.0, 2.0**-6
 DT, T_END = 0.5, 1000.0

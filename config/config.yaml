@@ -6,7 +6,7 @@ case:
 outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
 shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
 threads: 1                   # BLAS threads per job (multi-threaded OpenBLAS is slower here)
-published: ../shared/paper/published.yaml
+published: data/published.yaml   # the paper's numbers, each with its source
 
 N:
   production: 100            # section 6.6

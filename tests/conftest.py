@@ -11,12 +11,12 @@ import yaml
 from poiseuille_control.model import FlowParameters, PlantModel, build_model
 
 REPO = Path(__file__).resolve().parents[1]
-PUBLISHED = REPO.parent / "shared" / "paper" / "published.yaml"
+PUBLISHED = REPO / "data" / "published.yaml"
 
 
 @pytest.fixture(scope="session")
 def published() -> dict:
-    """../shared/paper/published.yaml (beside the checkout, as in CI)."""
+    """data/published.yaml: the paper's numbers, kept in the repository."""
     if not PUBLISHED.exists():
         raise FileNotFoundError(f"published numbers not found at {PUBLISHED}")
     return yaml.safe_load(PUBLISHED.read_text())

@@ -1,7 +1,9 @@
 """The Snakemake workflow end to end on config/quick.yaml, and what a change reruns (issue 5).
 
-Runs on a temporary copy of the workflow (Snakefile, workflow/, config/) beside a link to
-../shared, so the checkout's results/ is never touched.
+Runs on a temporary copy of the tracked files (``git ls-files``) in a folder with nothing
+beside it, so the checkout's results/ is never touched and nothing outside the checkout is
+read (issue 10). The copy is its own git repository, so a test can check that the workflow
+leaves every tracked file as it was (issue 9 item 6).
 """
 
 from __future__ import annotations
@@ -27,13 +29,24 @@ SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 pytestmark = pytest.mark.e2e
 
 
+def git(work: Path, *args: str) -> str:
+    return subprocess.run(
+        ["git", "-C", str(work), *args], capture_output=True, text=True, check=True
+    ).stdout
+
+
 def copy_workflow(root: Path) -> Path:
+    """A clone-like copy of the tracked files as they are now, alone in ``root``, committed."""
     work = root / "main"
-    work.mkdir()
-    for item in ("Snakefile", "workflow", "config"):
-        src = REPO / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
-    (root / "shared").symlink_to(REPO.parent / "shared")
+    for name in git(REPO, "ls-files", "-z").split("\0"):
+        if name and (REPO / name).is_file():  # skip files deleted but not yet staged
+            (work / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(REPO / name, work / name)
+    assert sorted(p.name for p in root.iterdir()) == ["main"]
+    git(work, "init", "-q")
+    git(work, "add", "-A")
+    git(work, "-c", "user.name=test", "-c", "user.email=test@example.invalid",
+        "commit", "-q", "-m", "copy")
     return work
 
 
@@ -41,7 +54,8 @@ def snakemake(
     work: Path, *args: str, config: str = "config/quick.yaml"
 ) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [str(SNAKEMAKE), "--cores", "2", "--configfile", config, *args],
+        # --configfile takes several values, so it goes last: a target after it is a file
+        [str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config],
         cwd=work, capture_output=True, text=True, timeout=900,
     )
 
@@ -151,6 +165,17 @@ def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_p
     assert attrs["status"] == "completed" and not checkpoint.exists()
 
 
+def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_path, published):
+    """Issue 10: nothing the workflow reads lies outside the checkout."""
+    work = copy_workflow(tmp_path)
+    assert planned_rules(snakemake(work, "-n"))["all"] == 1
+    result = snakemake(work, "results/tables/table1.csv")
+    assert result.returncode == 0, result.stderr[-3000:]
+    rows = (work / "results/tables/table1.csv").read_text().splitlines()
+    paper = str(published["table1"]["eigensystem"]["ol"])
+    assert rows[1].startswith(f"eigensystem.ol,{paper},"), rows
+
+
 def test_single_target_builds_only_what_table1_needs(tmp_path):
     work = copy_workflow(tmp_path)
     rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
@@ -164,6 +189,8 @@ def test_single_target_builds_only_what_table1_needs(tmp_path):
         (lambda c: c["lqr"].__setitem__("weight", 1.0), "lqr: Additional properties"),
         (lambda c: c["N"].__setitem__("production", 4), "N.production: 4 is less than"),
         (lambda c: c["lqe"].__setitem__("process_noise", "white"), "lqe.process_noise: 'white'"),
+        (lambda c: c.__setitem__("published", "../shared/paper/published.yaml"),
+         "published: '../shared/paper/published.yaml' lies outside the checkout"),
     ],
 )
 def test_bad_config_stops_with_one_line(tmp_path, change, needle):
@@ -172,4 +199,4 @@ def test_bad_config_stops_with_one_line(tmp_path, change, needle):
     assert result.returncode != 0
     lines = [line for line in result.stderr.splitlines() if line.startswith("config error")]
     assert len(lines) == 1 and needle in lines[0], result.stderr
-    assert not (work / "results").exists()
+    assert [p.name for p in (work / "results").iterdir()] == ["README.md"]

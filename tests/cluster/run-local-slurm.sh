@@ -19,7 +19,7 @@ TIMEOUT=${TIMEOUT:-1800}
 VENV_BIN=$REPO/.venv/bin
 PROFILE=$REPO/profiles/slurm
 CLUSTER=$SCRATCH/cluster          # slurm.conf, munge key/socket, daemon state and logs
-RUN=$SCRATCH/run                  # RUN/main = workflow copy, RUN/shared -> ../shared
+RUN=$SCRATCH/run                  # RUN/main = copy of the tracked files
 PIDS=$CLUSTER/pids                # "name pid" per daemon this script started
 DEFAULT_TARGETS=(results/models/N24.h5 results/synthesis/lqr_N24.h5 results/cfd/lqr_m1.h5
                  results/figures/fig02.png results/figures/fig03.png)
@@ -187,12 +187,11 @@ done
 say "cluster up: $(sinfo -h -o '%P %a %D %T %c cpus %m MB')"
 
 # --- 4. the workflow through SLURM ---------------------------------------------------------
-# Same layout as tests/test_workflow.py: RUN/main is the working directory and the workflow
-# reads ../shared/paper/published.yaml, so RUN/shared links to the real ../shared.
+# Same layout as tests/test_workflow.py: RUN/main is a copy of the tracked files, alone in
+# RUN (the workflow reads nothing outside the checkout).
 rm -rf "$RUN"
 mkdir -p "$RUN/main"
-cp -r "$REPO/Snakefile" "$REPO/workflow" "$REPO/config" "$RUN/main/"
-ln -s "$(readlink -f "$REPO/../shared")" "$RUN/shared"
+(cd "$REPO" && git ls-files -z | xargs -0 cp --parents -t "$RUN/main")
 cd "$RUN/main"
 
 say "snakemake --profile $PROFILE --configfile config/quick.yaml ${TARGETS[*]}"

@@ -9,6 +9,12 @@ from snakemake.utils import validate
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
 
+def refuse(key: str, message: str) -> None:
+    """Stop before any job with one line naming the bad key."""
+    print(f"config error: {key}: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
 def check_config(cfg: dict) -> None:
     """Stop before any job with one line naming the first bad key or value."""
     schema = yaml.safe_load(SCHEMA.read_text())
@@ -18,10 +24,16 @@ def check_config(cfg: dict) -> None:
     )
     if errors:
         err = errors[0]
-        where = ".".join(str(p) for p in err.absolute_path) or "<top level>"
-        print(f"config error: {where}: {err.message}", file=sys.stderr)
-        sys.exit(1)
+        refuse(".".join(str(p) for p in err.absolute_path) or "<top level>", err.message)
     validate(cfg, str(SCHEMA))
+    check_inside_checkout(cfg)
+
+
+def check_inside_checkout(cfg: dict) -> None:
+    """A clone must run with nothing beside it (issue 10): inputs live in the checkout."""
+    root = Path(workflow.basedir).resolve()
+    if not Path(cfg["published"]).resolve().is_relative_to(root):
+        refuse("published", f"{cfg['published']!r} lies outside the checkout {root}")
 
 
 check_config(config)
