@@ -15,12 +15,13 @@ CORES  ?= all
 # Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
 THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: help install test paper quick lint bench lock clean-results clean-venv
+.PHONY: help install test paper quick readme lint bench lock clean-results clean-venv
 
 help:
 	@echo "make test           install .venv (if needed) and run the test suite"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
+	@echo "make readme         make paper, then copy its tables into README.md"
 	@echo "make lint           ruff check"
 	@echo "make bench          run benchmarks/run_all.py"
 	@echo "make lock           regenerate environment.lock from requirements.in"
@@ -46,6 +47,11 @@ paper: $(STAMP)
 
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+
+# The only step that writes a tracked file: README.md's tables, from the paper config's
+# summary (the DAG declares results/tables/summary.md and never touches README.md).
+readme: paper
+	$(BIN)/python -m poiseuille_control.readme --readme README.md --summary results/tables/summary.md
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow benchmarks

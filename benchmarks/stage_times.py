@@ -21,7 +21,7 @@ STAGES = [
     ("lqe_sweep", "LQE s sweep"), ("lqe", "LQE"), ("modes", "modal analysis"),
     ("linsim", "linear simulations"), ("cfd_grid_convergence", "tables"),
     ("cfd_grid", "CFD grid study"), ("cfd", "CFD runs"), ("fig", "figures"),
-    ("table", "tables"), ("readme", "README tables"),
+    ("table", "tables"), ("summary", "summary table"),
 ]
 
 

@@ -100,6 +100,15 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
     assert data["A"].shape == (46, 46)
 
 
+def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
+    """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
+    artefact's git_revision never gets '+dirty' from the workflow's own writes."""
+    changed = git(finished, "status", "--porcelain", "--untracked-files=all",
+                  "--", ".", ":!config/changed.yaml")  # written by the rerun tests below
+    assert changed == ""
+    assert (finished / "results/tables/summary.md").stat().st_size > 1000
+
+
 def test_noop_rerun(finished):
     assert planned_rules(snakemake(finished, "-n")) == {}
 
@@ -122,7 +131,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["cfd_run"] == 8
     allowed = {"cfd_run", "table3", "cfd_grid_convergence_table", "fig16", "fig17", "fig18",
-               "fig19", "table_text", "readme", "all"}
+               "fig19", "table_text", "summary", "all"}
     assert set(rules) <= allowed, set(rules) - allowed
 
 

@@ -110,7 +110,7 @@ groups:
   - table3=report_cfd
   - table_text=report_cfd
   - cfd_grid_convergence_table=report_cfd
-  - readme=report_cfd
+  - summary=report_cfd
 group-components:       # up to this many independent pieces in one group job
   - report_linear=30
   - report_cfd=10

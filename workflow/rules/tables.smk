@@ -46,19 +46,20 @@ rule table2:
         "../scripts/stage.py"
 
 
-rule readme:
+# All Markdown tables in one file; `make readme` copies it into README.md (the DAG itself
+# writes no tracked file).
+rule summary:
     input:
         **{name: f"{RESULTS}/tables/{name}.md"
            for name in ("table1", "table2", "table3", "text", "cfd_grid_convergence")},
     output:
         summary=f"{RESULTS}/tables/summary.md",
     params:
-        stage="readme_stage",
-        readme="README.md",
+        stage="summary_stage",
     log:
-        f"{RESULTS}/logs/readme.log",
+        f"{RESULTS}/logs/summary.log",
     benchmark:
-        f"{RESULTS}/benchmarks/readme.tsv",
+        f"{RESULTS}/benchmarks/summary.tsv",
     script:
         "../scripts/stage.py"
 
