@@ -43,7 +43,7 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
   grid: {ny: 96, nz: 32, stretching: 2.0}
   dt: 0.05
   t_end: 2000.0              # beyond the paper's figures (t <= 1000): see README, LQG 10^4 E_0
-  table_window: 600.0        # Table 3: max over t < 600
+  table_window: 600.0        # Table 3: max over t < 600 (<= t_end and convergence.t_end)
   sample_every: 10
   checkpoint_every: 2000
   blowup_energy: 1.0         # E above this (laminar base flow: 4/15) = unstable

@@ -43,7 +43,7 @@ cfd:
   grid: {ny: 24, nz: 12, stretching: 2.0}
   dt: 0.1
   t_end: 300.0
-  table_window: 600.0
+  table_window: 300.0        # the whole (short) run; must not exceed t_end
   sample_every: 10
   checkpoint_every: 500
   blowup_energy: 1.0

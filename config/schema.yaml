@@ -129,7 +129,7 @@ properties:
         additionalProperties: false
         required: [multiple, t_end, grids]
         properties:
-          multiple: {$ref: "#/definitions/positive"}
+          multiple: {type: integer, minimum: 1}
           t_end: {$ref: "#/definitions/positive"}
           grids:
             type: array

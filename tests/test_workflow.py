@@ -164,7 +164,9 @@ def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_p
     with h5py.File(checkpoint) as f:
         t_resume = int(f.attrs["step"]) * float(f.attrs["dt"])
     t_end = t_resume + 2.0
-    short = with_config(work, lambda c: c["cfd"].update(t_end=t_end, checkpoint_every=200))
+    short = with_config(
+        work, lambda c: c["cfd"].update(t_end=t_end, table_window=t_end, checkpoint_every=200)
+    )
     assert snakemake(work, "--unlock", config=short).returncode == 0
     result = snakemake(work, "--rerun-incomplete", target, config=short)
     assert result.returncode == 0, result.stderr[-3000:]
@@ -192,20 +194,50 @@ def test_single_target_builds_only_what_table1_needs(tmp_path):
                           "linsim_lqr", "table1"}
 
 
-@pytest.mark.parametrize(
-    "change,needle",
-    [
-        (lambda c: c["lqr"].__setitem__("weight", 1.0), "lqr: Additional properties"),
-        (lambda c: c["N"].__setitem__("production", 4), "N.production: 4 is less than"),
-        (lambda c: c["lqe"].__setitem__("process_noise", "white"), "lqe.process_noise: 'white'"),
-        (lambda c: c.__setitem__("published", "../shared/paper/published.yaml"),
-         "published: '../shared/paper/published.yaml' lies outside the checkout"),
-    ],
-)
-def test_bad_config_stops_with_one_line(tmp_path, change, needle):
+def setting(key: str, value):
+    """A config change: set the dotted ``key`` (list items by index) to ``value``."""
+    *parents, last = [int(k) if k.isdigit() else k for k in key.split(".")]
+
+    def change(cfg):
+        for k in parents:
+            cfg = cfg[k]
+        cfg[last] = value
+
+    return change
+
+
+BAD_CONFIGS = [  # (key, value, what the one line must say)
+    ("lqr.weight", 1.0, "lqr: Additional properties"),
+    ("N.production", 4, "N.production: 4 is less than"),
+    ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
+    ("published", "../shared/paper/published.yaml",
+     "published: '../shared/paper/published.yaml' lies outside the checkout"),
+    ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
+    # issue 9 item 3: values the schema accepts but that make nonsense
+    ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
+    ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
+    ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
+    ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
+    ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
+    ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
+    ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
+    ("cfd.convergence.t_end", 0.05, "cfd.dt: 0.1 must be smaller than cfd.convergence.t_end"),
+    ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
+    ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
+    ("cfd.convergence.t_end", 200.0,
+     "cfd.convergence.t_end: 200 is shorter than cfd.table_window = 300"),
+    ("cfd.convergence.multiple", 10000.5, "cfd.convergence.multiple: 10000.5 is not of type"),
+]
+
+
+@pytest.mark.parametrize("key,value,needle", BAD_CONFIGS,
+                         ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
+def test_bad_config_stops_with_one_line(tmp_path, key, value, needle):
     work = copy_workflow(tmp_path)
-    result = snakemake(work, "-n", config=with_config(work, change))
+    result = snakemake(work, "-n", config=with_config(work, setting(key, value)))
     assert result.returncode != 0
-    lines = [line for line in result.stderr.splitlines() if line.startswith("config error")]
-    assert len(lines) == 1 and needle in lines[0], result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("config error: ") and needle in lines[0], (
+        result.stderr
+    )
     assert [p.name for p in (work / "results").iterdir()] == ["README.md"]

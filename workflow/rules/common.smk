@@ -1,4 +1,5 @@
 # Configuration checks and path helpers shared by every rule.
+import math
 import sys
 from pathlib import Path
 
@@ -17,6 +18,7 @@ def refuse(key: str, message: str) -> None:
 
 def check_config(cfg: dict) -> None:
     """Stop before any job with one line naming the first bad key or value."""
+    check_finite(cfg)
     schema = yaml.safe_load(SCHEMA.read_text())
     errors = sorted(
         jsonschema.Draft202012Validator(schema).iter_errors(cfg),
@@ -26,14 +28,56 @@ def check_config(cfg: dict) -> None:
         err = errors[0]
         refuse(".".join(str(p) for p in err.absolute_path) or "<top level>", err.message)
     validate(cfg, str(SCHEMA))
-    check_inside_checkout(cfg)
+    check_published(cfg["published"])
+    check_times(cfg)
 
 
-def check_inside_checkout(cfg: dict) -> None:
+def check_finite(value, key: str = "") -> None:
+    """YAML's .nan and .inf are numbers to the schema; refuse them here, naming the key."""
+    if isinstance(value, float) and not math.isfinite(value):
+        refuse(key, f"{value} is not a finite number")
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, list):
+        items = enumerate(value)
+    else:
+        return
+    for name, item in items:
+        check_finite(item, f"{key}.{name}" if key else str(name))
+
+
+def check_published(path: str) -> None:
     """A clone must run with nothing beside it (issue 10): inputs live in the checkout."""
     root = Path(workflow.basedir).resolve()
-    if not Path(cfg["published"]).resolve().is_relative_to(root):
-        refuse("published", f"{cfg['published']!r} lies outside the checkout {root}")
+    if not Path(path).resolve().is_relative_to(root):
+        refuse("published", f"{path!r} lies outside the checkout {root}")
+    if not Path(path).is_file():
+        refuse("published", f"{path!r} does not exist")
+
+
+def check_times(cfg: dict) -> None:
+    """Cross-field checks the schema cannot express (issue 9 item 3).
+
+    Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
+    Table 3 and the grid-convergence table take their maxima over, so no table compares a
+    truncated run with a full one.
+    """
+    linsim, cfd = cfg["linsim"], cfg["cfd"]
+    runs = (("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
+            ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
+            ("cfd.dt", cfd["dt"], "cfd.convergence.t_end", cfd["convergence"]["t_end"]))
+    for dt_key, dt, end_key, t_end in runs:
+        if not dt < t_end:
+            refuse(dt_key, f"{dt:g} must be smaller than {end_key} = {t_end:g}")
+        steps = t_end / dt
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            refuse(end_key, f"{t_end:g} is not a whole number of time steps {dt_key} = {dt:g}")
+    window = cfd["table_window"]
+    for end_key, t_end in (("cfd.t_end", cfd["t_end"]),
+                           ("cfd.convergence.t_end", cfd["convergence"]["t_end"])):
+        if t_end < window:
+            refuse(end_key, f"{t_end:g} is shorter than cfd.table_window = {window:g} "
+                            "(the tables take maxima over t < table_window)")
 
 
 check_config(config)
