@@ -37,21 +37,47 @@ def test_eigs_json_least_stable_first(capsys):
     assert all(a[0] >= b[0] for a, b in zip(eig, eig[1:], strict=False))
 
 
-@pytest.mark.parametrize(
-    "args,needle",
-    [
-        (["--N", "7"], "N must be >= 8"),
-        (["--N", "ten"], "N must be an integer"),
-        (["--reynolds", "-5"], "reynolds must be > 0"),
-        (["--beta", "abc"], "beta must be a number"),
-        (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
-    ],
-)
-def test_bad_arguments_one_line_exit_2(args, needle):
+BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
+    (["--N", "7"], "N must be >= 8"),
+    (["--N", "401"], "N must be <= 400"),
+    (["--N", "ten"], "N must be an integer"),
+    (["--reynolds", "-5"], "reynolds must be > 0"),
+    (["--reynolds", "nan"], "reynolds must be finite"),
+    (["--alpha", "inf"], "alpha must be finite"),
+    (["--beta", "abc"], "beta must be a number"),
+    (["--r", "0", "--system", "lqr"], "r must be > 0"),
+    (["--system", "lqg"], "invalid choice: 'lqg'"),
+    (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
+    # issue 9 item 4: errors of the computation, not of the parser
+    (["--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "30"],
+     "not asymptotically stable"),  # UnstableSystemError (Orszag's unstable mode)
+    (["--reynolds", "1e9", "--system", "lqr"], "Riccati residual"),  # RiccatiAccuracyError
+    (["--r", "1e-12", "--system", "lqr"], "Riccati residual"),
+    (["--r", "1e12", "--system", "lqr"], "every Riccati solver failed"),
+    (["--beta", "1e300"], "numerical overflow"),
+]
+
+
+@pytest.mark.parametrize("args,needle", BAD_INPUTS, ids=[" ".join(a) for a, _ in BAD_INPUTS])
+def test_bad_input_one_line_exit_2(args, needle):
     base = {"--alpha": "0", "--beta": "2.044", "--reynolds": "5000", "--N": "20"}
     for key, value in zip(args[::2], args[1::2], strict=True):
         base[key] = value
     result = run("bound", *[item for pair in base.items() for item in pair])
-    assert result.returncode == 2
+    assert result.returncode == 2, result.stderr
     assert needle in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert result.stdout == ""
+
+
+def test_reader_closing_the_pipe_stops_quietly():
+    """`eigs ... | head -1`: no BrokenPipeError traceback, SIGPIPE's status 141."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "poiseuille_control", "eigs", "--alpha", "1", "--beta", "0",
+         "--reynolds", "10000", "--N", "20"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    proc.stdout.close()  # no reader at all: the first write fails with EPIPE
+    stderr = proc.stderr.read()
+    assert proc.wait(timeout=60) == 141
+    assert stderr == ""

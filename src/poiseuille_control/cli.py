@@ -1,6 +1,12 @@
 """Command line: ``python -m poiseuille_control {bound,eigs} ...`` (issue 2, section 5).
 
-Bad arguments give one line on stderr and exit status 2 (argparse's convention).
+Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
+arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
+residual threshold (sections 6.1-6.2), numerical overflow, or running out of memory.
+N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
+50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
+output goes away (``... | head``) the command stops quietly with status 141, as a shell
+tool killed by SIGPIPE does.
 """
 
 from __future__ import annotations
@@ -8,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 
@@ -17,6 +24,9 @@ from threadpoolctl import threadpool_limits
 from .bounds import closed_loop_bound, open_loop_bound
 from .model import FlowParameters, build_model
 from .synthesis import lqr
+
+N_MAX = 400  # documented ceiling: see the module docstring
+EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, what a shell reports for `seq 1e9 | head`
 
 
 def _finite_float(name: str):
@@ -49,6 +59,11 @@ def _discretisation(text: str) -> int:
         raise argparse.ArgumentTypeError(f"N must be an integer, got {text!r}") from None
     if value < 8:
         raise argparse.ArgumentTypeError(f"N must be >= 8, got {value}")
+    if value > N_MAX:
+        raise argparse.ArgumentTypeError(
+            f"N must be <= {N_MAX} (the cost grows as N^3; N = 400 takes about a minute), "
+            f"got {value}"
+        )
     return value
 
 
@@ -56,7 +71,8 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--alpha", type=_finite_float("alpha"), required=True)
     parser.add_argument("--beta", type=_finite_float("beta"), required=True)
     parser.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
-    parser.add_argument("--N", type=_discretisation, required=True, help="Chebyshev degree")
+    parser.add_argument("--N", type=_discretisation, required=True,
+                        help=f"Chebyshev degree, 8 <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -102,21 +118,45 @@ def _eigs(args: argparse.Namespace) -> dict:
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
 
 
+def _lines(args: argparse.Namespace, result: dict) -> list[str]:
+    if args.json:
+        return [json.dumps(result)]
+    if args.command == "bound":
+        return [f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}"]
+    return [f"{re: .12e} {im:+.12e}j" for re, im in result["eigenvalues"]]
+
+
+def _error(err: BaseException) -> str:
+    """One line for an error the computation can raise (solver messages span lines)."""
+    text = " ".join(str(err).split())
+    if isinstance(err, MemoryError):
+        return f"out of memory{': ' + text if text else ''}; try a smaller N"
+    if isinstance(err, ArithmeticError):
+        return f"numerical overflow ({type(err).__name__}: {text}); the parameters are out of range"
+    return text or type(err).__name__
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         with threadpool_limits(1):
             result = {"bound": _bound, "eigs": _eigs}[args.command](args)
-    except ValueError as err:  # invalid combinations the parser cannot see, unstable systems
-        parser.exit(2, f"{parser.prog}: error: {err}\n")
-    if args.json:
-        print(json.dumps(result))
-    elif args.command == "bound":
-        print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}")
-    else:
-        for re, im in result["eigenvalues"]:
-            print(f"{re: .12e} {im:+.12e}j")
+    # ValueError: combinations the parser cannot see, UnstableSystemError, LinAlgError;
+    # RuntimeError: RiccatiAccuracyError (residual above the paper's threshold, section 6.1).
+    except (ValueError, RuntimeError, ArithmeticError, MemoryError) as err:
+        parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
+    except KeyboardInterrupt:
+        parser.exit(130, f"{parser.prog}: interrupted\n")
+    try:
+        for line in _lines(args, result):
+            print(line)
+        sys.stdout.flush()  # a broken pipe shows here, not at interpreter exit
+    except BrokenPipeError:
+        # The reader has gone (`| head`): not an error of ours. Point stdout at /dev/null so
+        # the interpreter's final flush does not raise again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     return 0
 
 
