@@ -22,7 +22,7 @@ help:
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
-	@echo "make lint           ruff check"
+	@echo "make lint           ruff check + snakemake --lint (exceptions: workflow/README.md)"
 	@echo "make bench          run benchmarks/run_all.py"
 	@echo "make lock           regenerate environment.lock from requirements.in"
 	@echo "make clean-results  remove workflow output (keeps results/README.md)"
@@ -53,8 +53,11 @@ quick: $(STAMP)
 readme: paper
 	$(BIN)/python -m poiseuille_control.readme --readme README.md --summary results/tables/summary.md
 
+# snakefmt is not in environment.lock (see workflow/README.md); the lint test checks that
+# `snakemake --lint` reports only the exceptions documented there.
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow benchmarks
+	$(THREAD_ENV) $(BIN)/python -m pytest -q tests/test_lint.py
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

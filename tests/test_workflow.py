@@ -187,6 +187,37 @@ def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_pa
     assert rows[1].startswith(f"eigensystem.ol,{paper},"), rows
 
 
+STAGE_DRIVER = """
+import runpy, sys, warnings
+from types import SimpleNamespace
+from poiseuille_control import pipeline
+
+def warn_and_fail(output):
+    warnings.warn("a warning from the stage")
+    raise ValueError("the stage failed")
+
+pipeline.warn_and_fail = warn_and_fail
+params = {"stage": "warn_and_fail"}
+snakemake = SimpleNamespace(log=[sys.argv[1]], threads=1, input={}, output={"output": "x"},
+                            params=SimpleNamespace(items=params.items, stage="warn_and_fail"))
+runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake})
+"""
+
+
+def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
+    """Issue 9 item 9: the rule's log, which Snakemake shows on failure, has everything."""
+    log = tmp_path / "stage.log"
+    result = subprocess.run(
+        [sys.executable, "-c", STAGE_DRIVER, str(log), str(REPO / "workflow/scripts/stage.py")],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode != 0
+    text = log.read_text()
+    assert "a warning from the stage" in text
+    assert "stage warn_and_fail failed" in text and "Traceback" in text
+    assert "ValueError: the stage failed" in text
+
+
 def test_single_target_builds_only_what_table1_needs(tmp_path):
     work = copy_workflow(tmp_path)
     rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))

@@ -5,7 +5,7 @@
 executor: slurm
 jobs: 100               # jobs queued or running at once (the paper's DAG has ~140)
 latency-wait: 60        # seconds to wait for a job's outputs to show up on the shared FS
-retries: 1              # one resubmission; "... * attempt" requests below double for it
+retries: 1              # one resubmission; the rules' requests double for it
 rerun-incomplete: true
 keep-going: true
 printshellcmds: true
@@ -29,55 +29,16 @@ slurm-keep-successful-logs: false
 # slurm-no-account: true   # cluster without accounts: skip the plugin's (sacct) guess
 # slurm-qos: normal
 
-# Requests of every job unless its rule or set-resources says otherwise (in practice: the
-# figure and table rules). Partition and account: unset = the cluster's default partition
-# and the plugin's guess of your account; to choose, uncomment (they apply to every job).
+# Resources are requested in one place, the rules (workflow/rules/*.smk: runtime in minutes
+# and mem_mb, doubled on the retry above; CPUs = the rule's threads). These defaults apply only
+# to rules that request nothing (figures and tables, seconds each). Partition and account:
+# unset = the cluster's default partition and the plugin's guess of your account; to choose,
+# uncomment (they apply to every job).
 default-resources:
   runtime: 5            # minutes
   mem_mb: 1000
-  cpus_per_task: 1      # = config `threads` (1: multi-threaded OpenBLAS is slower here)
   # slurm_partition: "compute"
   # slurm_account: "myproject"
-
-# Per rule, for config/config.yaml (the paper). Measured on one core (results/benchmarks):
-# every job takes under a minute and < 200 MB; CFD runs ~40 s on the 96 x 32 grid, the
-# r and s sweeps at N = 100 ~60 s. Requests leave ample room for slower nodes and larger
-# settings. Values may be Python expressions; `attempt` is 2 on the retry.
-set-resources:
-  cfd_run:              # non-linear finite-volume runs (section 6.7), single-threaded
-    runtime: "30 * attempt"
-    mem_mb: "2000 * attempt"
-    cpus_per_task: 1
-  cfd_grid_study:       # the same run on up to 128 x 48 cells
-    runtime: "60 * attempt"
-    mem_mb: "4000 * attempt"
-    cpus_per_task: 1
-  lqr_sweep:            # 14 Riccati solutions per N (figure 1)
-    runtime: "20 * attempt"
-    mem_mb: "2000 * attempt"
-    cpus_per_task: 1
-  lqe_sweep:
-    runtime: "20 * attempt"
-    mem_mb: "2000 * attempt"
-    cpus_per_task: 1
-  lqe:
-    runtime: "10 * attempt"
-    mem_mb: "2000 * attempt"
-    cpus_per_task: 1
-  lqr:
-    runtime: "10 * attempt"
-    mem_mb: "2000 * attempt"
-    cpus_per_task: 1
-  # Models, bounds, modes, linear simulations: seconds each.
-  model:            {runtime: 5, mem_mb: 1000}
-  open_loop_bound:  {runtime: "10 * attempt", mem_mb: 1000}
-  lqr_bound:        {runtime: "10 * attempt", mem_mb: 1000}
-  modes_open_loop:  {runtime: 10, mem_mb: 1000}
-  modes_lqr:        {runtime: 10, mem_mb: 1000}
-  linsim_open_loop: {runtime: "10 * attempt", mem_mb: 1000}
-  linsim_lqr:       {runtime: "10 * attempt", mem_mb: 1000}
-  linsim_lqe:       {runtime: "10 * attempt", mem_mb: 1000}
-  linsim_lqg:       {runtime: "10 * attempt", mem_mb: 1000}
 
 # Figures and tables take seconds each: rather than one SLURM job per figure, pack them into
 # two group jobs (a profile cannot declare localrules; `all` has no action and runs locally).

@@ -11,8 +11,8 @@ rule open_loop_bound:
         v_max=config["energy"]["v_max"],
     threads: config["threads"]
     resources:
-        runtime=10,
-        mem_mb=1000,
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/open_loop_bound_N{{N}}.log",
     benchmark:
@@ -31,8 +31,8 @@ rule lqr_bound:
         stage="closed_loop_bound_stage",
     threads: config["threads"]
     resources:
-        runtime=10,
-        mem_mb=1000,
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/lqr_bound_N{{N}}.log",
     benchmark:

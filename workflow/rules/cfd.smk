@@ -4,26 +4,6 @@ CFD = config["cfd"]
 CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
 
 
-def cfd_inputs(system):
-    """The artefacts a CFD run of ``system`` (ol, lqr, lqg) reads."""
-    prod = f"N{N_PROD}"
-    inputs = {
-        "model_path": f"{RESULTS}/models/{prod}.h5",
-        "reference_path": f"{RESULTS}/bounds/open_loop_{prod}.h5",
-    }
-    if system == "ol":
-        inputs["bound_path"] = f"{RESULTS}/bounds/open_loop_{prod}.h5"
-    elif system == "lqr":
-        inputs["bound_path"] = f"{RESULTS}/bounds/lqr_{prod}.h5"
-    else:
-        inputs["bound_path"] = lqg_initial_condition(N_PROD)
-    if system in ("lqr", "lqg"):
-        inputs["lqr_path"] = f"{RESULTS}/synthesis/lqr_{prod}.h5"
-    if system in ("ol", "lqg"):
-        inputs["lqe_path"] = f"{RESULTS}/synthesis/lqe_{LQE_KIND}_{prod}.h5"
-    return inputs
-
-
 CFD_RUN_PARAMS = dict(
     stage="cfd_stage",
     dt=CFD["dt"],
@@ -39,9 +19,6 @@ rule cfd_run:
         unpack(lambda wc: cfd_inputs(wc.system)),
     output:
         output=f"{RESULTS}/cfd/{{system}}_m{{m}}.h5",
-    wildcard_constraints:
-        system="ol|lqr|lqg",
-        m=r"\d+",
     params:
         **CFD_RUN_PARAMS,
         system=lambda wc: wc.system,
@@ -49,8 +26,8 @@ rule cfd_run:
         grid=CFD["grid"],
     threads: 1
     resources:
-        runtime=60,
-        mem_mb=2000,
+        runtime=scaled(30),  # minutes; ~40 s on the paper's 96 x 32 grid
+        mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
     benchmark:
@@ -64,8 +41,6 @@ rule cfd_grid_study:
         **cfd_inputs("ol"),
     output:
         output=f"{RESULTS}/cfd/convergence/grid{{i}}.h5",
-    wildcard_constraints:
-        i=r"\d+",
     params:
         **(CFD_RUN_PARAMS | {"t_end": CFD["convergence"]["t_end"]}),
         system="ol",
@@ -73,8 +48,8 @@ rule cfd_grid_study:
         grid=lambda wc: CFD["convergence"]["grids"][int(wc.i)],
     threads: 1
     resources:
-        runtime=120,
-        mem_mb=4000,
+        runtime=scaled(60),  # up to 128 x 48 cells
+        mem_mb=scaled(4000),
     log:
         f"{RESULTS}/logs/cfd_grid{{i}}.log",
     benchmark:

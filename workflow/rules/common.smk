@@ -82,6 +82,29 @@ def check_times(cfg: dict) -> None:
 
 check_config(config)
 
+_SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
+NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]
+CFD_SYSTEMS = list(_SCHEMA["cfd"]["properties"]["runs"]["properties"])
+
+# The one wildcard_constraints block: every {N}, {m} (multiple of E_0) and {i} (grid) is an
+# integer; {noise} and {system} take the values the schema allows.
+wildcard_constraints:
+    N=r"\d+",
+    m=r"\d+",
+    i=r"\d+",
+    noise="|".join(NOISE_KINDS),
+    system="|".join(CFD_SYSTEMS),
+
+
+def scaled(request):
+    """A resource request that grows with each retry (profiles/slurm sets `retries`).
+
+    Rules are the only place resources are requested; the profile only sets
+    default-resources for rules that request none (figures, tables).
+    """
+    return lambda wildcards, attempt: request * attempt
+
+
 RESULTS = "results"
 CASE = config["case"]
 N_PROD = config["N"]["production"]
@@ -105,3 +128,23 @@ def lqg_initial_condition(N):
     """The bound artefact whose X_worst starts the LQG runs (config lqg.initial_condition)."""
     system = "lqr" if config["lqg"]["initial_condition"] == "lqr" else "open_loop"
     return f"{RESULTS}/bounds/{system}_N{N}.h5"
+
+
+def cfd_inputs(system):
+    """The artefacts a CFD run of ``system`` (ol, lqr, lqg) reads."""
+    prod = f"N{N_PROD}"
+    inputs = {
+        "model_path": f"{RESULTS}/models/{prod}.h5",
+        "reference_path": f"{RESULTS}/bounds/open_loop_{prod}.h5",
+    }
+    if system == "ol":
+        inputs["bound_path"] = f"{RESULTS}/bounds/open_loop_{prod}.h5"
+    elif system == "lqr":
+        inputs["bound_path"] = f"{RESULTS}/bounds/lqr_{prod}.h5"
+    else:
+        inputs["bound_path"] = lqg_initial_condition(N_PROD)
+    if system in ("lqr", "lqg"):
+        inputs["lqr_path"] = f"{RESULTS}/synthesis/lqr_{prod}.h5"
+    if system in ("ol", "lqg"):
+        inputs["lqe_path"] = f"{RESULTS}/synthesis/lqe_{LQE_KIND}_{prod}.h5"
+    return inputs

@@ -12,6 +12,9 @@ rule linsim_open_loop:
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/linsim_open_loop_N{{N}}.log",
     benchmark:
@@ -32,6 +35,9 @@ rule linsim_lqr:
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/linsim_lqr_N{{N}}.log",
     benchmark:
@@ -47,13 +53,14 @@ rule linsim_lqe:
         bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
     output:
         output=f"{RESULTS}/linsim/lqe_{{noise}}_N{{N}}.h5",
-    wildcard_constraints:
-        noise="tuned|tuned-outer|uniform",
     params:
         stage="linsim_estimator_stage",
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/linsim_lqe_{{noise}}_N{{N}}.log",
     benchmark:
@@ -75,6 +82,9 @@ rule linsim_lqg:
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/linsim_lqg_N{{N}}.log",
     benchmark:

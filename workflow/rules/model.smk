@@ -4,8 +4,6 @@
 rule model:
     output:
         output=f"{RESULTS}/models/N{{N}}.h5",
-    wildcard_constraints:
-        N=r"\d+",
     params:
         stage="model_stage",
         alpha=CASE["alpha"],
@@ -16,8 +14,8 @@ rule model:
         N=lambda wc: int(wc.N),
     threads: config["threads"]
     resources:
-        runtime=5,
-        mem_mb=1000,
+        runtime=scaled(5),  # minutes; seconds at N = 100
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/model_N{{N}}.log",
     benchmark:

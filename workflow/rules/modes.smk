@@ -11,6 +11,9 @@ rule modes_open_loop:
         stage="modes_stage",
         n_modes=config["modes"]["n_modes"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/modes_open_loop_N{{N}}.log",
     benchmark:
@@ -30,6 +33,9 @@ rule modes_lqr:
         stage="modes_stage",
         n_modes=config["modes"]["n_modes"],
     threads: config["threads"]
+    resources:
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(1000),
     log:
         f"{RESULTS}/logs/modes_lqr_N{{N}}.log",
     benchmark:

@@ -11,8 +11,8 @@ rule lqr:
         r=config["lqr"]["r"],
     threads: config["threads"]
     resources:
-        runtime=10,
-        mem_mb=2000,
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/lqr_N{{N}}.log",
     benchmark:
@@ -31,8 +31,8 @@ rule lqr_sweep:
         r_values=config["lqr"]["r_sweep"],
     threads: config["threads"]
     resources:
-        runtime=30,
-        mem_mb=2000,
+        runtime=scaled(20),  # minutes; 14 Riccati solutions per N (figure 1), ~60 s at N = 100
+        mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/lqr_sweep_N{{N}}.log",
     benchmark:
@@ -46,16 +46,14 @@ rule lqe:
         model_path=f"{RESULTS}/models/N{{N}}.h5",
     output:
         output=f"{RESULTS}/synthesis/lqe_{{noise}}_N{{N}}.h5",
-    wildcard_constraints:
-        noise="tuned|tuned-outer|uniform",
     params:
         stage="lqe_stage",
         s=config["lqe"]["s"],
         process_noise=lambda wc: wc.noise,
     threads: config["threads"]
     resources:
-        runtime=10,
-        mem_mb=2000,
+        runtime=scaled(10),  # minutes
+        mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/lqe_{{noise}}_N{{N}}.log",
     benchmark:
@@ -78,8 +76,8 @@ rule lqe_sweep:
         t_end=config["linsim"]["t_end"],
     threads: config["threads"]
     resources:
-        runtime=30,
-        mem_mb=2000,
+        runtime=scaled(20),  # minutes; ~60 s at N = 100
+        mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/lqe_sweep_N{{N}}.log",
     benchmark:
