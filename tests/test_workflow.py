@@ -1,7 +1,9 @@
 """The Snakemake workflow end to end on config/quick.yaml, and what a change reruns (issue 5).
 
-Runs on a temporary copy of the workflow (Snakefile, workflow/, config/) beside a link to
-../shared, so the checkout's results/ is never touched.
+Runs on a temporary copy of the tracked files (``git ls-files``) in a folder with nothing
+beside it, so the checkout's results/ is never touched and nothing outside the checkout is
+read (issue 10). The copy is its own git repository, so a test can check that the workflow
+leaves every tracked file as it was (issue 9 item 6).
 """
 
 from __future__ import annotations
@@ -27,13 +29,24 @@ SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 pytestmark = pytest.mark.e2e
 
 
+def git(work: Path, *args: str) -> str:
+    return subprocess.run(
+        ["git", "-C", str(work), *args], capture_output=True, text=True, check=True
+    ).stdout
+
+
 def copy_workflow(root: Path) -> Path:
+    """A clone-like copy of the tracked files as they are now, alone in ``root``, committed."""
     work = root / "main"
-    work.mkdir()
-    for item in ("Snakefile", "workflow", "config"):
-        src = REPO / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
-    (root / "shared").symlink_to(REPO.parent / "shared")
+    for name in git(REPO, "ls-files", "-z").split("\0"):
+        if name and (REPO / name).is_file():  # skip files deleted but not yet staged
+            (work / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(REPO / name, work / name)
+    assert sorted(p.name for p in root.iterdir()) == ["main"]
+    git(work, "init", "-q")
+    git(work, "add", "-A")
+    git(work, "-c", "user.name=test", "-c", "user.email=test@example.invalid",
+        "commit", "-q", "-m", "copy")
     return work
 
 
@@ -41,7 +54,8 @@ def snakemake(
     work: Path, *args: str, config: str = "config/quick.yaml"
 ) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [str(SNAKEMAKE), "--cores", "2", "--configfile", config, *args],
+        # --configfile takes several values, so it goes last: a target after it is a file
+        [str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config],
         cwd=work, capture_output=True, text=True, timeout=900,
     )
 
@@ -86,6 +100,15 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
     assert data["A"].shape == (46, 46)
 
 
+def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
+    """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
+    artefact's git_revision never gets '+dirty' from the workflow's own writes."""
+    changed = git(finished, "status", "--porcelain", "--untracked-files=all",
+                  "--", ".", ":!config/changed.yaml")  # written by the rerun tests below
+    assert changed == ""
+    assert (finished / "results/tables/summary.md").stat().st_size > 1000
+
+
 def test_noop_rerun(finished):
     assert planned_rules(snakemake(finished, "-n")) == {}
 
@@ -108,7 +131,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["cfd_run"] == 8
     allowed = {"cfd_run", "table3", "cfd_grid_convergence_table", "fig16", "fig17", "fig18",
-               "fig19", "table_text", "readme", "all"}
+               "fig19", "table_text", "summary", "all"}
     assert set(rules) <= allowed, set(rules) - allowed
 
 
@@ -141,7 +164,9 @@ def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_p
     with h5py.File(checkpoint) as f:
         t_resume = int(f.attrs["step"]) * float(f.attrs["dt"])
     t_end = t_resume + 2.0
-    short = with_config(work, lambda c: c["cfd"].update(t_end=t_end, checkpoint_every=200))
+    short = with_config(
+        work, lambda c: c["cfd"].update(t_end=t_end, table_window=t_end, checkpoint_every=200)
+    )
     assert snakemake(work, "--unlock", config=short).returncode == 0
     result = snakemake(work, "--rerun-incomplete", target, config=short)
     assert result.returncode == 0, result.stderr[-3000:]
@@ -151,6 +176,48 @@ def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_p
     assert attrs["status"] == "completed" and not checkpoint.exists()
 
 
+def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_path, published):
+    """Issue 10: nothing the workflow reads lies outside the checkout."""
+    work = copy_workflow(tmp_path)
+    assert planned_rules(snakemake(work, "-n"))["all"] == 1
+    result = snakemake(work, "results/tables/table1.csv")
+    assert result.returncode == 0, result.stderr[-3000:]
+    rows = (work / "results/tables/table1.csv").read_text().splitlines()
+    paper = str(published["table1"]["eigensystem"]["ol"])
+    assert rows[1].startswith(f"eigensystem.ol,{paper},"), rows
+
+
+STAGE_DRIVER = """
+import runpy, sys, warnings
+from types import SimpleNamespace
+from poiseuille_control import pipeline
+
+def warn_and_fail(output):
+    warnings.warn("a warning from the stage")
+    raise ValueError("the stage failed")
+
+pipeline.warn_and_fail = warn_and_fail
+params = {"stage": "warn_and_fail"}
+snakemake = SimpleNamespace(log=[sys.argv[1]], threads=1, input={}, output={"output": "x"},
+                            params=SimpleNamespace(items=params.items, stage="warn_and_fail"))
+runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake})
+"""
+
+
+def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
+    """Issue 9 item 9: the rule's log, which Snakemake shows on failure, has everything."""
+    log = tmp_path / "stage.log"
+    result = subprocess.run(
+        [sys.executable, "-c", STAGE_DRIVER, str(log), str(REPO / "workflow/scripts/stage.py")],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode != 0
+    text = log.read_text()
+    assert "a warning from the stage" in text
+    assert "stage warn_and_fail failed" in text and "Traceback" in text
+    assert "ValueError: the stage failed" in text
+
+
 def test_single_target_builds_only_what_table1_needs(tmp_path):
     work = copy_workflow(tmp_path)
     rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
@@ -158,18 +225,50 @@ def test_single_target_builds_only_what_table1_needs(tmp_path):
                           "linsim_lqr", "table1"}
 
 
-@pytest.mark.parametrize(
-    "change,needle",
-    [
-        (lambda c: c["lqr"].__setitem__("weight", 1.0), "lqr: Additional properties"),
-        (lambda c: c["N"].__setitem__("production", 4), "N.production: 4 is less than"),
-        (lambda c: c["lqe"].__setitem__("process_noise", "white"), "lqe.process_noise: 'white'"),
-    ],
-)
-def test_bad_config_stops_with_one_line(tmp_path, change, needle):
+def setting(key: str, value):
+    """A config change: set the dotted ``key`` (list items by index) to ``value``."""
+    *parents, last = [int(k) if k.isdigit() else k for k in key.split(".")]
+
+    def change(cfg):
+        for k in parents:
+            cfg = cfg[k]
+        cfg[last] = value
+
+    return change
+
+
+BAD_CONFIGS = [  # (key, value, what the one line must say)
+    ("lqr.weight", 1.0, "lqr: Additional properties"),
+    ("N.production", 4, "N.production: 4 is less than"),
+    ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
+    ("published", "../shared/paper/published.yaml",
+     "published: '../shared/paper/published.yaml' lies outside the checkout"),
+    ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
+    # issue 9 item 3: values the schema accepts but that make nonsense
+    ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
+    ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
+    ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
+    ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
+    ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
+    ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
+    ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
+    ("cfd.convergence.t_end", 0.05, "cfd.dt: 0.1 must be smaller than cfd.convergence.t_end"),
+    ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
+    ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
+    ("cfd.convergence.t_end", 200.0,
+     "cfd.convergence.t_end: 200 is shorter than cfd.table_window = 300"),
+    ("cfd.convergence.multiple", 10000.5, "cfd.convergence.multiple: 10000.5 is not of type"),
+]
+
+
+@pytest.mark.parametrize("key,value,needle", BAD_CONFIGS,
+                         ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
+def test_bad_config_stops_with_one_line(tmp_path, key, value, needle):
     work = copy_workflow(tmp_path)
-    result = snakemake(work, "-n", config=with_config(work, change))
+    result = snakemake(work, "-n", config=with_config(work, setting(key, value)))
     assert result.returncode != 0
-    lines = [line for line in result.stderr.splitlines() if line.startswith("config error")]
-    assert len(lines) == 1 and needle in lines[0], result.stderr
-    assert not (work / "results").exists()
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("config error: ") and needle in lines[0], (
+        result.stderr
+    )
+    assert [p.name for p in (work / "results").iterdir()] == ["README.md"]
