@@ -124,7 +124,7 @@ def test_report_has_every_figure_with_its_caption(finished):
 def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_path):
     work = copy_workflow(tmp_path)
     target = "results/cfd/lqr_m1.h5"
-    checkpoint = work / f"{target}.partial.h5.checkpoint.h5"
+    checkpoint = work / f"{target}.checkpoint.h5"
     long = with_config(work, lambda c: c["cfd"].update(t_end=1e5, checkpoint_every=200))
     proc = subprocess.Popen(
         [str(SNAKEMAKE), target, "--cores", "1", "--configfile", long], cwd=work,

@@ -2,8 +2,8 @@
 
 Every artefact records the parameters that made it plus the package version, the git
 revision of the checkout and the versions of the numerical libraries.  Files are written to a
-temporary name in the target folder and renamed into place, so an interrupted or failed job
-never leaves a half-written artefact behind.
+temporary name in the target folder and renamed into place (:mod:`.atomic`), so an
+interrupted or failed job never leaves a half-written artefact behind.
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-import tempfile
 from collections.abc import Mapping
 from contextlib import contextmanager
 from dataclasses import asdict
@@ -24,6 +23,7 @@ import h5py
 import numpy as np
 
 from . import __version__
+from .atomic import atomic_path
 from .energy import energy_matrix
 from .model import FlowParameters, PlantModel
 
@@ -74,28 +74,10 @@ def atomic_h5(path: str | os.PathLike, params: Mapping[str, Any] | None = None):
 
     ``params`` are stored as root attributes (nested values as JSON) with the provenance.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        with h5py.File(tmp, "w") as f:
-            for key, value in {**provenance(), **dict(params or {})}.items():
-                f.attrs[key] = _attr_value(value)
-            yield f
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def write_text(path: str | os.PathLike, text: str) -> None:
-    """Write a text artefact (table, summary) atomically: temporary file, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        for key, value in {**provenance(), **dict(params or {})}.items():
+            f.attrs[key] = _attr_value(value)
+        yield f
 
 
 def write_h5(

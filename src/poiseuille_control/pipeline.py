@@ -8,15 +8,14 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 from collections.abc import Sequence
 from pathlib import Path
 
-import h5py
 import numpy as np
 import yaml
 
-from .artefacts import load_model, provenance, read_h5, save_model, write_h5, write_text
+from .artefacts import load_model, provenance, read_h5, save_model, write_h5
+from .atomic import write_text
 from .bounds import FlowBound, closed_loop_bound, diachronic_bound, open_loop_bound
 from .cfd import make_grid, run_simulation
 from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
@@ -239,18 +238,15 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
         controller = EstimatorFeedback(model, mesh, L, dt, wall0, K if system == "lqg" else None)
     else:
         raise ValueError(f"system must be 'ol', 'lqr' or 'lqg', got {system!r}")
-    # The run writes (and checkpoints) beside the artefact; it is renamed into place only
-    # once complete and annotated, so a killed job resumes and leaves no partial artefact.
-    partial = f"{output}.partial.h5"
+    # The run checkpoints beside the artefact and writes it atomically, so a killed job
+    # resumes and leaves no partial artefact.
     run_simulation(
-        fields, mesh, model.params.reynolds, dt, t_end, partial, controller=controller,
+        fields, mesh, model.params.reynolds, dt, t_end, output, controller=controller,
         sample_every=int(sample_every), checkpoint_every=int(checkpoint_every),
         blowup_energy=float(blowup_energy), logger=logging.getLogger(f"cfd.{system}"),
+        attrs=provenance() | {"system": system, "E0_multiple": float(multiple), "E0": E0,
+                              "N": model.params.N},
     )
-    with h5py.File(partial, "a") as f:
-        f.attrs.update(provenance() | {"system": system, "E0_multiple": float(multiple),
-                                       "E0": E0, "N": model.params.N})
-    os.replace(partial, output)
 
 
 def table3_stage(published: str, csv_path: str, md_path: str, window: float,

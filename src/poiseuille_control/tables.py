@@ -14,7 +14,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .artefacts import read_h5, write_text
+from .artefacts import read_h5
+from .atomic import write_text
 from .energy import base_flow_energy
 from .linsim import peak, peak_index
 

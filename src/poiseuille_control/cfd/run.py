@@ -10,15 +10,15 @@ from __future__ import annotations
 import logging
 import math
 import os
-import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import h5py
 import numpy as np
 
+from ..atomic import atomic_path
 from .fields import Fields, fourier_profiles, kinetic_energy, mode_energy
 from .grid import Grid
 from .solver import ChannelSolver
@@ -57,19 +57,9 @@ class RunResult:
 
 
 def _atomic_h5(path: str, write: Callable[[h5py.File], None]) -> None:
-    """Write an HDF5 file via a temporary file in the same directory and ``os.replace``."""
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=os.path.basename(path) + ".",
-                               suffix=".tmp.h5")
-    os.close(fd)
-    try:
-        with h5py.File(tmp, "w") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    """Write an HDF5 file atomically (temporary file beside it, then rename)."""
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        write(f)
 
 
 def _params(grid: Grid, reynolds: float, dt: float) -> dict[str, float | int]:
@@ -117,6 +107,7 @@ def run_simulation(
     log_every_seconds: float = 5.0,
     blowup_energy: float = 1.0,
     logger: logging.Logger | None = None,
+    attrs: Mapping[str, Any] | None = None,
 ) -> RunResult:
     """Integrate from ``initial`` to ``t_end`` and write the time history to ``output_path``.
 
@@ -139,6 +130,7 @@ def run_simulation(
         blowup_energy: the run stops with status ``'unstable'`` when the energy exceeds this or
             is not finite (the laminar base flow itself has E = 0.267).
         logger: defaults to this module's logger.
+        attrs: further root attributes of the output (e.g. the caller's provenance).
     """
     log = logger if logger is not None else logging.getLogger(__name__)
     if sample_every < 1:
@@ -238,6 +230,7 @@ def run_simulation(
     def write_output(f: h5py.File) -> None:
         for key, value in arrays.items():
             f.create_dataset(key, data=value)
+        f.attrs.update(dict(attrs or {}))
         f.attrs.update(params)
         f.attrs.update(status=status, t_final=t_final, steps=step)
         _write_group(f, "final_fields", {"u": fields.u, "v": fields.v, "w": fields.w})

@@ -11,6 +11,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..atomic import atomic_path  # noqa: E402
+
 CAPTIONS = {
     "fig01": "LQR Diachronic Transient Energy Bound θ vs Control Weight r, for Different "
              "Discretisations N",
@@ -63,11 +65,10 @@ def titled_figure(name: str, nrows: int = 1, figsize=(8.0, 5.5), **fields):
 def save(fig, stem: str | os.PathLike) -> None:
     """Write ``stem``.png and ``stem``.pdf (atomically) and close the figure."""
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    for ext in ("png", "pdf"):
-        target = stem.with_suffix(f".{ext}")
-        tmp = target.with_name(f".{target.name}.tmp")
-        fig.savefig(tmp, dpi=120, format=ext)
-        os.replace(tmp, target)
-    plt.close(fig)
+    try:
+        for ext in ("png", "pdf"):
+            with atomic_path(stem.with_suffix(f".{ext}")) as tmp:
+                fig.savefig(tmp, dpi=120, format=ext)
+    finally:
+        plt.close(fig)
