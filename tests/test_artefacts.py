@@ -4,8 +4,9 @@ import h5py
 import numpy as np
 import pytest
 
-from poiseuille_control.artefacts import load_model, read_h5, save_model, write_h5
+from poiseuille_control.artefacts import check_output, load_model, read_h5, save_model, write_h5
 from poiseuille_control.energy import energy_matrix
+from poiseuille_control.h5store import UnreadableFile
 
 from .conftest import paper_model
 
@@ -58,3 +59,77 @@ def test_model_round_trip_keeps_the_output_definition(tmp_path):
     loaded = load_model(tmp_path / "m.h5")
     assert loaded.outputs == "both" and loaded.shear_stress
     np.testing.assert_array_equal(loaded.C, m.C)
+
+
+# Issue 9 item 2: a damaged artefact was trusted, then failed deep in h5py naming no file.
+
+def _artefact(tmp_path):
+    path = tmp_path / "results" / "N16.h5"
+    write_h5(path, {"A": np.arange(4000.0).reshape(40, 100), "x_worst": np.ones(3)},
+             {"N": 16})
+    return path
+
+
+def _one_line_naming(path, err) -> str:
+    message = str(err.value)
+    assert "\n" not in message and message.startswith(f"{path} is ")
+    assert message.endswith("delete it and rerun")
+    return message
+
+
+def test_truncated_artefact_is_one_line_naming_it(tmp_path):
+    path = _artefact(tmp_path)
+    with open(path, "r+b") as f:
+        f.truncate(1000)
+    with pytest.raises(UnreadableFile) as err:
+        read_h5(path)
+    assert "unreadable" in _one_line_naming(path, err)
+
+
+def test_random_bytes_in_the_data_are_caught(tmp_path):
+    """Bytes changed inside a dataset leave a readable HDF5 file with wrong numbers."""
+    path = _artefact(tmp_path)
+    with h5py.File(path) as f:
+        offset = f["A"].id.get_offset()
+    with open(path, "r+b") as f:
+        f.seek(offset + 800)
+        f.write(np.random.default_rng(0).bytes(64))
+    with h5py.File(path) as f:  # h5py itself does not notice
+        assert f["A"][()].shape == (40, 100)
+    with pytest.raises(UnreadableFile) as err:
+        read_h5(path)
+    assert "corrupt" in _one_line_naming(path, err)
+
+
+def test_unsealed_file_is_incomplete(tmp_path):
+    path = _unsealed(tmp_path)
+    with pytest.raises(UnreadableFile) as err:
+        read_h5(path)
+    assert "incomplete" in _one_line_naming(path, err)
+
+
+def test_missing_dataset_or_attribute_names_the_file(tmp_path):
+    path = _artefact(tmp_path)
+    data, attrs = read_h5(path)
+    with pytest.raises(UnreadableFile, match=r"N16.h5 has no dataset 'K_complex'"):
+        data["K_complex"]
+    with pytest.raises(UnreadableFile, match=r"N16.h5 has no attribute 'r'"):
+        attrs["r"]
+    assert "x_worst" in data and data.get("K_complex") is None
+
+
+def test_check_output_refuses_empty_and_unsealed_outputs(tmp_path):
+    check_output(_artefact(tmp_path))
+    empty = tmp_path / "fig.pdf"
+    empty.touch()
+    with pytest.raises(UnreadableFile, match="fig.pdf was written empty"):
+        check_output(empty)
+    with pytest.raises(UnreadableFile, match="incomplete"):
+        check_output(_unsealed(tmp_path))
+
+
+def _unsealed(tmp_path):
+    path = tmp_path / "unsealed.h5"
+    with h5py.File(path, "w") as f:
+        f["x"] = np.ones(2)
+    return path

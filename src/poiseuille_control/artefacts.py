@@ -1,9 +1,10 @@
-"""HDF5 artefacts of the workflow: atomic writes with provenance attributes.
+"""HDF5 artefacts of the workflow: sealed atomic writes with provenance, checked reads.
 
 Every artefact records the parameters that made it plus the package version, the git
 revision of the checkout and the versions of the numerical libraries.  Files are written to a
 temporary name in the target folder and renamed into place (:mod:`.atomic`), so an
-interrupted or failed job never leaves a half-written artefact behind.
+interrupted or failed job never leaves a half-written artefact behind; a content digest is
+written last (:mod:`.h5store`) and checked by :func:`read_h5`, the one reader of artefacts.
 """
 
 from __future__ import annotations
@@ -19,12 +20,11 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import h5py
 import numpy as np
 
 from . import __version__
-from .atomic import atomic_path
 from .energy import energy_matrix
+from .h5store import REMEDY, UnreadableFile, read_sealed, sealed_h5
 from .model import FlowParameters, PlantModel
 
 LIBRARIES = ("numpy", "scipy", "h5py", "control", "slycot", "matplotlib", "snakemake")
@@ -74,7 +74,7 @@ def atomic_h5(path: str | os.PathLike, params: Mapping[str, Any] | None = None):
 
     ``params`` are stored as root attributes (nested values as JSON) with the provenance.
     """
-    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+    with sealed_h5(path) as f:
         for key, value in {**provenance(), **dict(params or {})}.items():
             f.attrs[key] = _attr_value(value)
         yield f
@@ -91,17 +91,36 @@ def write_h5(
             f.create_dataset(name, data=np.asarray(data))
 
 
+class _Contents(dict):
+    """Datasets or attributes of one artefact: a missing name is an :class:`UnreadableFile`."""
+
+    def __init__(self, path, kind: str, items: Mapping[str, Any]):
+        super().__init__(items)
+        self.path, self.kind = path, kind
+
+    def __missing__(self, name: str):
+        raise UnreadableFile(f"{self.path} has no {self.kind} {name!r} (made by another "
+                             f"version?): {REMEDY}")
+
+
 def read_h5(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    """All datasets (flattened names) and root attributes of an artefact."""
-    datasets: dict[str, np.ndarray] = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(
-            lambda name, obj: datasets.__setitem__(name, obj[()])
-            if isinstance(obj, h5py.Dataset)
-            else None
-        )
-        attrs = {key: f.attrs[key] for key in f.attrs}
-    return datasets, attrs
+    """All datasets (flattened names) and root attributes of an artefact.
+
+    The one way the workflow reads an artefact: a truncated, unsealed or corrupted file, or a
+    missing dataset or attribute, raises :class:`~.h5store.UnreadableFile` with one line
+    naming the file and saying what to do.
+    """
+    datasets, attrs = read_sealed(path)
+    return _Contents(path, "dataset", datasets), _Contents(path, "attribute", attrs)
+
+
+def check_output(path: str | os.PathLike) -> None:
+    """Refuse a job output that is empty or, for ``.h5``, not a sealed artefact (the job's
+    equivalent of Snakemake's ``ensure(non_empty=True)``)."""
+    if Path(path).suffix == ".h5":
+        read_sealed(path)
+    elif Path(path).stat().st_size == 0:
+        raise UnreadableFile(f"{path} was written empty: {REMEDY}")
 
 
 MODEL_ARRAYS = ("A", "B", "C", "A_internal", "B_internal", "C_internal", "to_paper")

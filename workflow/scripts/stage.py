@@ -1,18 +1,47 @@
-"""Run one pipeline stage: named inputs, outputs and params are the stage function's arguments."""
+"""Run one pipeline stage: named inputs, outputs and params are the stage function's arguments.
+
+Everything the stage prints, warns or raises goes to the rule's log; on failure the terminal
+gets one line (the error, and where the traceback is), and the job exits 1.
+"""
 
 import logging
+import os
+import sys
 
 from threadpoolctl import threadpool_limits
 
 from poiseuille_control import pipeline
+from poiseuille_control.artefacts import check_output
+from poiseuille_control.h5store import UnreadableFile
 
 snakemake = globals()["snakemake"]  # injected by Snakemake
+log_path = snakemake.log[0] if snakemake.log else None
+terminal = sys.stderr
+if log_path:
+    # Route the process's own stdout/stderr (C libraries, stray prints) into the log too.
+    log_file = open(log_path, "a", buffering=1)  # open for the life of the job
+    terminal = os.fdopen(os.dup(2), "w", buffering=1)
+    for fd in (1, 2):
+        os.dup2(log_file.fileno(), fd)
+    sys.stdout = sys.stderr = log_file
 logging.basicConfig(
-    filename=snakemake.log[0] if snakemake.log else None,
+    stream=sys.stderr,
     level=logging.INFO,
     format="%(asctime)s %(levelname)s %(name)s: %(message)s",
 )
+logging.captureWarnings(True)
+
 params = {k: v for k, v in snakemake.params.items() if k != "stage"}
 kwargs = dict(snakemake.input.items()) | dict(snakemake.output.items()) | params
-with threadpool_limits(snakemake.threads):
-    getattr(pipeline, snakemake.params.stage)(**kwargs)
+try:
+    with threadpool_limits(snakemake.threads):
+        getattr(pipeline, snakemake.params.stage)(**kwargs)
+    for output in snakemake.output:
+        check_output(output)
+except Exception as err:
+    logging.getLogger("stage").exception("%s failed", snakemake.params.stage)
+    message = str(err) if isinstance(err, UnreadableFile) else f"{type(err).__name__}: {err}"
+    message = " ".join(message.split())  # one line, whatever the exception's text
+    where = f" (traceback in {log_path})" if log_path else ""
+    print(f"error: rule {snakemake.rule}: {message}{where}", file=terminal)
+    sys.exit(1)

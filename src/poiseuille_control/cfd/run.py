@@ -11,14 +11,14 @@ import logging
 import math
 import os
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 import h5py
 import numpy as np
 
-from ..atomic import atomic_path
+from ..h5store import sealed_h5
 from .fields import Fields, fourier_profiles, kinetic_energy, mode_energy
 from .grid import Grid
 from .solver import ChannelSolver
@@ -54,12 +54,6 @@ class RunResult:
     history: dict[str, np.ndarray]
     output_path: str
     wall_time: float
-
-
-def _atomic_h5(path: str, write: Callable[[h5py.File], None]) -> None:
-    """Write an HDF5 file atomically (temporary file beside it, then rename)."""
-    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
-        write(f)
 
 
 def _params(grid: Grid, reynolds: float, dt: float) -> dict[str, float | int]:
@@ -216,7 +210,8 @@ def run_simulation(
                             blowup_energy)
                 break
             if checkpoint_every and step % checkpoint_every == 0 and step < n_steps:
-                _atomic_h5(checkpoint_path, write_checkpoint)
+                with sealed_h5(checkpoint_path) as f:
+                    write_checkpoint(f)
             now = time.monotonic()
             if now - last_log >= log_every_seconds:
                 last_log = now
@@ -237,7 +232,8 @@ def run_simulation(
         _write_group(f, "grid", {"y_faces": grid.y_faces, "y_centres": grid.y_centres,
                                  "z_faces": grid.z_faces, "z_centres": grid.z_centres})
 
-    _atomic_h5(output_path, write_output)
+    with sealed_h5(output_path) as f:
+        write_output(f)
     if os.path.exists(checkpoint_path):
         os.remove(checkpoint_path)
     elapsed = time.monotonic() - wall_start
