@@ -24,7 +24,7 @@ import numpy as np
 
 from . import __version__
 from .energy import energy_matrix
-from .h5store import REMEDY, UnreadableFile, read_sealed, sealed_h5
+from .h5store import UnreadableFile, read_sealed, sealed_h5
 from .model import FlowParameters, PlantModel
 
 LIBRARIES = ("numpy", "scipy", "h5py", "control", "slycot", "matplotlib", "snakemake")
@@ -99,8 +99,8 @@ class _Contents(dict):
         self.path, self.kind = path, kind
 
     def __missing__(self, name: str):
-        raise UnreadableFile(f"{self.path} has no {self.kind} {name!r} (made by another "
-                             f"version?): {REMEDY}")
+        raise UnreadableFile(self.path, f"has no {self.kind} {name!r} (made by another "
+                                        "version?)")
 
 
 def read_h5(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
@@ -120,7 +120,7 @@ def check_output(path: str | os.PathLike) -> None:
     if Path(path).suffix == ".h5":
         read_sealed(path)
     elif Path(path).stat().st_size == 0:
-        raise UnreadableFile(f"{path} was written empty: {REMEDY}")
+        raise UnreadableFile(path, "was written empty")
 
 
 MODEL_ARRAYS = ("A", "B", "C", "A_internal", "B_internal", "C_internal", "to_paper")

@@ -32,6 +32,10 @@ REMEDY = "delete it and rerun"
 class UnreadableFile(OSError):
     """A file that cannot be trusted; the message is one line naming it and the remedy."""
 
+    def __init__(self, path: str | os.PathLike, problem: str):
+        self.path, self.problem = str(path), problem
+        super().__init__(f"{path} {problem}: {REMEDY}")
+
 
 def digest(value: Any) -> str:
     """SHA-256 of a nested structure of mappings, sequences, arrays, numbers and strings.
@@ -101,10 +105,10 @@ def read_sealed(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[st
             datasets, attrs = _contents(f)
             mark = f.attrs.get(MARK)
     except Exception as err:  # h5py reports damage as OSError, KeyError, RuntimeError, ...
-        raise UnreadableFile(f"{path} is unreadable (truncated, or not HDF5): {REMEDY}") from err
+        raise UnreadableFile(path, "is unreadable (truncated, or not HDF5)") from err
     if mark is None:
-        raise UnreadableFile(f"{path} is incomplete (no {MARK} seal: an unfinished write or an "
-                             f"older version): {REMEDY}")
+        raise UnreadableFile(path, f"is incomplete (no {MARK} seal: an unfinished write or an "
+                                   "older version)")
     if digest((datasets, attrs)) != str(mark):
-        raise UnreadableFile(f"{path} is corrupt (contents do not match its {MARK}): {REMEDY}")
+        raise UnreadableFile(path, f"is corrupt (contents do not match its {MARK})")
     return datasets, attrs | {MARK: str(mark)}

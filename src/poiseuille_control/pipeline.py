@@ -20,6 +20,7 @@ from .bounds import FlowBound, closed_loop_bound, diachronic_bound, open_loop_bo
 from .cfd import make_grid, run_simulation
 from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
 from .energy import energy_factor, reference_energy
+from .h5store import MARK
 from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
 from .model import FlowParameters, build_model
 from .modes import modal_analysis
@@ -239,13 +240,18 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
     else:
         raise ValueError(f"system must be 'ol', 'lqr' or 'lqg', got {system!r}")
     # The run checkpoints beside the artefact and writes it atomically, so a killed job
-    # resumes and leaves no partial artefact.
+    # resumes and leaves no partial artefact.  The checkpoint is only resumed by the same run:
+    # same inputs (their seals), system and code, besides what run_simulation sees itself.
+    inputs = [p for p in (model_path, bound_path, reference_path, lqr_path, lqe_path) if p]
+    identity = {"system": system, "code": provenance(),
+                "inputs": [read_h5(path)[1][MARK] for path in inputs]}
     run_simulation(
         fields, mesh, model.params.reynolds, dt, t_end, output, controller=controller,
         sample_every=int(sample_every), checkpoint_every=int(checkpoint_every),
         blowup_energy=float(blowup_energy), logger=logging.getLogger(f"cfd.{system}"),
         attrs=provenance() | {"system": system, "E0_multiple": float(multiple), "E0": E0,
                               "N": model.params.N},
+        identity=identity,
     )
 
 

@@ -143,3 +143,85 @@ def test_coarse_run_to_t100_is_fast(tmp_path, caplog):
     assert data["E_mesh"][-1] > 50 * data["E_mesh"][0]  # lift-up growth by t = 100
     assert final["v"].shape == (25, 16)
     assert any("ETA" in r.getMessage() for r in caplog.records)
+
+
+# Issue 9 item 1: a checkpoint of another run was resumed after a config change.
+
+def _interrupted(path, init, **kwargs):
+    controller = IntegralController(kwargs["grid"], kwargs["dt"], interrupt_after=5.05)
+    with pytest.raises(Interrupted):
+        run_simulation(init, output_path=path, controller=controller, **kwargs)
+    assert os.path.exists(path + ".checkpoint.h5")
+
+
+def _assert_same_run(one, two):
+    d1, f1, a1 = _read(one)
+    d2, f2, a2 = _read(two)
+    assert set(d1) == set(d2) and a1.get("fingerprint") == a2.get("fingerprint")
+    for key in d1:
+        np.testing.assert_array_equal(d2[key], d1[key], err_msg=key)
+    for key in f1:
+        np.testing.assert_array_equal(f2[key], f1[key], err_msg=key)
+
+
+@pytest.mark.parametrize("change", ["amplitude", "identity", "sample_every", "blowup_energy",
+                                    "shorter t_end"])
+def test_stale_checkpoint_is_discarded(tmp_path, caplog, change):
+    g = make_grid(12, 8, BETA, 1.5)
+    dt = 0.1
+    old = dict(grid=g, reynolds=R, dt=dt, t_end=10.0, sample_every=3, checkpoint_every=20)
+    new = dict(old)
+    init_old = init_new = _vortex(g, 1e-3)
+    if change == "amplitude":
+        init_new = _vortex(g, 2e-3)
+    elif change == "identity":  # e.g. the controller's gain, which the driver cannot see
+        old["identity"], new["identity"] = {"K": np.ones(3)}, {"K": 2 * np.ones(3)}
+    elif change == "shorter t_end":
+        new["t_end"] = 4.0  # the checkpoint (t = 4) is not before it
+    else:
+        new[change] = {"sample_every": 4, "blowup_energy": 0.5}[change]
+    path = str(tmp_path / "run.h5")
+    _interrupted(path, init_old, **old)
+    with caplog.at_level(logging.INFO, logger="poiseuille_control.cfd.run"):
+        run_simulation(init_new, output_path=path, controller=IntegralController(g, dt), **new)
+    assert any("discarding checkpoint" in r.getMessage() for r in caplog.records)
+    assert not any("resuming" in r.getMessage() for r in caplog.records)
+    clean = str(tmp_path / "clean.h5")
+    run_simulation(init_new, output_path=clean, controller=IntegralController(g, dt), **new)
+    _assert_same_run(clean, path)
+
+
+def test_checkpoint_resumes_into_a_longer_run(tmp_path, caplog):
+    """t_end does not shape the trajectory up to the checkpoint: extending a run reuses it."""
+    g = make_grid(12, 8, BETA, 1.5)
+    dt = 0.1
+    kwargs = dict(grid=g, reynolds=R, dt=dt, sample_every=3, checkpoint_every=20)
+    init = _vortex(g, 1e-3)
+    path = str(tmp_path / "run.h5")
+    _interrupted(path, init, t_end=8.0, **kwargs)
+    with caplog.at_level(logging.INFO, logger="poiseuille_control.cfd.run"):
+        run_simulation(init, output_path=path, controller=IntegralController(g, dt), t_end=12.0,
+                       **kwargs)
+    assert any("resuming" in r.getMessage() for r in caplog.records)
+    clean = str(tmp_path / "clean.h5")
+    run_simulation(init, output_path=clean, controller=IntegralController(g, dt), t_end=12.0,
+                   **kwargs)
+    _assert_same_run(clean, path)
+
+
+def test_damaged_checkpoint_is_discarded(tmp_path, caplog):
+    g = make_grid(12, 8, BETA, 1.5)
+    dt = 0.1
+    kwargs = dict(grid=g, reynolds=R, dt=dt, t_end=8.0, sample_every=3, checkpoint_every=20)
+    init = _vortex(g, 1e-3)
+    path = str(tmp_path / "run.h5")
+    _interrupted(path, init, **kwargs)
+    with open(path + ".checkpoint.h5", "r+b") as f:
+        f.truncate(2000)
+    with caplog.at_level(logging.INFO, logger="poiseuille_control.cfd.run"):
+        run_simulation(init, output_path=path, controller=IntegralController(g, dt), **kwargs)
+    assert any("discarding checkpoint" in r.getMessage() and "unreadable" in r.getMessage()
+               for r in caplog.records)
+    clean = str(tmp_path / "clean.h5")
+    run_simulation(init, output_path=clean, controller=IntegralController(g, dt), **kwargs)
+    _assert_same_run(clean, path)

@@ -18,7 +18,7 @@ from typing import Any, Protocol, runtime_checkable
 import h5py
 import numpy as np
 
-from ..h5store import sealed_h5
+from ..h5store import UnreadableFile, digest, read_sealed, sealed_h5
 from .fields import Fields, fourier_profiles, kinetic_energy, mode_energy
 from .grid import Grid
 from .solver import ChannelSolver
@@ -77,10 +77,52 @@ def _write_group(f: h5py.File, name: str, data: dict[str, np.ndarray]) -> None:
         group.create_dataset(key, data=np.asarray(value))
 
 
-def _read_group(f: h5py.File, name: str) -> dict[str, np.ndarray]:
-    if name not in f:
-        return {}
-    return {key: np.asarray(ds[()]) for key, ds in f[name].items()}
+def _group(datasets: Mapping[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
+    """The datasets under ``name/`` of a flattened file, by their names in the group."""
+    prefix = f"{name}/"
+    return {key[len(prefix):]: np.asarray(value) for key, value in datasets.items()
+            if key.startswith(prefix)}
+
+
+def run_fingerprint(initial: Fields, grid: Grid, reynolds: float, dt: float, sample_every: int,
+                    blowup_energy: float, controller: Controller | None,
+                    identity: Mapping[str, Any] | None) -> str:
+    """Digest of everything that shapes a run's trajectory and history up to any step.
+
+    ``t_end`` is left out on purpose: it changes no step before it, so a checkpoint before the
+    new ``t_end`` gives the same result as a clean run (``checkpoint_every`` changes nothing).
+    """
+    return digest({
+        "params": _params(grid, reynolds, dt),
+        "initial": {"u": initial.u, "v": initial.v, "w": initial.w},
+        "sample_every": int(sample_every),
+        "blowup_energy": float(blowup_energy),
+        "controller": None if controller is None else
+        [f"{type(controller).__module__}.{type(controller).__qualname__}", controller.get_state()],
+        "identity": dict(identity or {}),
+    })
+
+
+def _usable_checkpoint(path: str, fingerprint: str, n_steps: int, log: logging.Logger):
+    """(datasets, attrs) of the checkpoint at ``path`` if this run may resume from it, else
+    None; a stale or damaged checkpoint is deleted, with a log line saying why."""
+    if not os.path.exists(path):
+        return None
+    try:
+        data, attrs = read_sealed(path)
+        found = str(attrs.get("fingerprint", "none"))
+        if found != fingerprint:
+            reason = (f"written for a different run (fingerprint {found[:12]}, this run "
+                      f"{fingerprint[:12]})")
+        elif not int(attrs["step"]) < n_steps:
+            reason = f"its step {int(attrs['step'])} is not before this run's end ({n_steps})"
+        else:
+            return data, attrs
+    except UnreadableFile as err:
+        reason = err.problem
+    log.warning("discarding checkpoint %s: %s; starting from t=0", path, reason)
+    os.remove(path)
+    return None
 
 
 def _wall_amplitudes(fields: Fields, grid: Grid) -> tuple[complex, complex]:
@@ -102,6 +144,7 @@ def run_simulation(
     blowup_energy: float = 1.0,
     logger: logging.Logger | None = None,
     attrs: Mapping[str, Any] | None = None,
+    identity: Mapping[str, Any] | None = None,
 ) -> RunResult:
     """Integrate from ``initial`` to ``t_end`` and write the time history to ``output_path``.
 
@@ -118,13 +161,16 @@ def run_simulation(
         controller: see :class:`Controller`; ``None`` gives zero transpiration (open loop).
         sample_every: steps between history samples (the first and last steps are always kept).
         checkpoint_every: steps between checkpoints at ``output_path + '.checkpoint.h5'``
-            (``None`` disables them). An existing checkpoint is resumed from; it is removed once
-            the output has been written.
+            (``None`` disables them). An existing checkpoint is resumed from if it carries this
+            run's :func:`run_fingerprint` and lies before ``t_end``; otherwise (or if damaged)
+            it is discarded with a log line. It is removed once the output has been written.
         log_every_seconds: wall-time interval of progress messages.
         blowup_energy: the run stops with status ``'unstable'`` when the energy exceeds this or
             is not finite (the laminar base flow itself has E = 0.267).
         logger: defaults to this module's logger.
         attrs: further root attributes of the output (e.g. the caller's provenance).
+        identity: whatever else shapes the run and is invisible here (the controller's gains
+            and model, the code version); only hashed into the checkpoint fingerprint.
     """
     log = logger if logger is not None else logging.getLogger(__name__)
     if sample_every < 1:
@@ -158,20 +204,19 @@ def run_simulation(
                 # A key first seen now is NaN-padded for the earlier samples.
                 history.setdefault(key, [math.nan] * (len(history["t"]) - 1)).append(value)
 
-    if os.path.exists(checkpoint_path):
-        with h5py.File(checkpoint_path, "r") as f:
-            for key, value in params.items():
-                if not np.isclose(f.attrs[key], value, rtol=1e-12, atol=0.0):
-                    raise ValueError(f"checkpoint {checkpoint_path} has {key}={f.attrs[key]}, "
-                                     f"run has {value}")
-            step = int(f.attrs["step"])
-            ff = _read_group(f, "fields")
-            fields = Fields(ff["u"], ff["v"], ff["w"])
-            solver.set_state(_read_group(f, "solver"))
-            if controller is not None:
-                controller.set_state(_read_group(f, "controller"))
-            history = {key: list(value) for key, value in _read_group(f, "history").items()}
-            wall = (complex(f.attrs["vu"]), complex(f.attrs["vl"]))
+    fingerprint = run_fingerprint(initial, grid, reynolds, dt, sample_every, blowup_energy,
+                                  controller, identity)
+    checkpoint = _usable_checkpoint(checkpoint_path, fingerprint, n_steps, log)
+    if checkpoint is not None:
+        data, cattrs = checkpoint
+        step = int(cattrs["step"])
+        ff = _group(data, "fields")
+        fields = Fields(ff["u"], ff["v"], ff["w"])
+        solver.set_state(_group(data, "solver"))
+        if controller is not None:
+            controller.set_state(_group(data, "controller"))
+        history = {key: list(value) for key, value in _group(data, "history").items()}
+        wall = (complex(cattrs["vu"]), complex(cattrs["vl"]))
         log.info("resuming from %s at t=%g", checkpoint_path, step * dt)
     else:
         step = 0
@@ -180,7 +225,7 @@ def run_simulation(
         sample(0, fields, wall, kinetic_energy(fields, grid))
 
     def write_checkpoint(f: h5py.File) -> None:
-        f.attrs.update(params)
+        f.attrs.update(params | {"fingerprint": fingerprint})
         f.attrs.update(step=step, vu=wall[0], vl=wall[1])
         _write_group(f, "fields", {"u": fields.u, "v": fields.v, "w": fields.w})
         _write_group(f, "solver", solver.get_state())
@@ -226,7 +271,7 @@ def run_simulation(
         for key, value in arrays.items():
             f.create_dataset(key, data=value)
         f.attrs.update(dict(attrs or {}))
-        f.attrs.update(params)
+        f.attrs.update(params | {"fingerprint": fingerprint})
         f.attrs.update(status=status, t_final=t_final, steps=step)
         _write_group(f, "final_fields", {"u": fields.u, "v": fields.v, "w": fields.w})
         _write_group(f, "grid", {"y_faces": grid.y_faces, "y_centres": grid.y_centres,
