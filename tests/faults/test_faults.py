@@ -1,0 +1,253 @@
+"""The workflow under faults, on config/quick.yaml (issue 9): each case ends in one clear
+refusal or in artefacts identical (same content seal) to those of a clean run.
+
+Faults are injected into the Snakemake jobs by ``hooks/sitecustomize.py`` (on PYTHONPATH):
+a rename that blocks so the job can be killed with its temporary file written, and ENOSPC.
+Every case runs on its own copy of one clean run (mtimes and Snakemake metadata kept), on
+the few targets it needs, with a short CFD run.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from poiseuille_control.artefacts import read_h5
+from poiseuille_control.h5store import MARK
+
+from ..test_workflow import SNAKEMAKE, copy_workflow
+
+pytestmark = pytest.mark.e2e
+
+HOOKS = Path(__file__).with_name("hooks")
+MODEL = "results/models/N24.h5"
+LQR = "results/synthesis/lqr_N24.h5"
+LQR_BOUND = "results/bounds/lqr_N24.h5"
+OL_BOUND = "results/bounds/open_loop_N24.h5"
+CFD = "results/cfd/lqr_m1.h5"
+CHECKPOINT = f"{CFD}.checkpoint.h5"
+CONFIG = "config/faults.yaml"
+
+
+def run(work: Path, *args: str, config: str = CONFIG, background: bool = False,
+        **faults: str):
+    """Snakemake in ``work``; ``faults`` are FAULT_* variables for the hooks."""
+    path = os.pathsep.join(filter(None, [str(HOOKS), os.environ.get("PYTHONPATH")]))
+    env = os.environ | {"PYTHONPATH": path, "OPENBLAS_NUM_THREADS": "1"}
+    env |= {f"FAULT_{key.upper()}": value for key, value in faults.items()}
+    cmd = [str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config]
+    if background:
+        return subprocess.Popen(cmd, cwd=work, env=env, start_new_session=True,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=600)
+
+
+def succeeded(result: subprocess.CompletedProcess) -> subprocess.CompletedProcess:
+    assert result.returncode == 0, result.stderr[-3000:]
+    return result
+
+
+def refusal(work: Path, result: subprocess.CompletedProcess) -> str:
+    """The one line a failed stage prints; its traceback must be in the log, not here."""
+    assert result.returncode != 0
+    lines = [line for line in result.stderr.splitlines() if line.startswith("error: ")]
+    assert len(lines) == 1, result.stderr[-3000:]
+    assert "Traceback" not in result.stderr
+    log = lines[0].rsplit("(traceback in ", 1)[1].rstrip(")")
+    assert "Traceback" in (work / log).read_text()
+    return lines[0]
+
+
+def changed_config(work: Path, change, base: str = "config/quick.yaml") -> str:
+    cfg = yaml.safe_load((work / base).read_text())
+    change(cfg)
+    name = f"config/changed_{len(list((work / 'config').iterdir()))}.yaml"
+    (work / name).write_text(yaml.safe_dump(cfg))
+    return name
+
+
+def wait_for(proc: subprocess.Popen, path: Path, timeout: float = 120.0) -> None:
+    deadline = time.time() + timeout
+    while not path.exists():
+        assert proc.poll() is None, "the run ended before the fault"
+        assert time.time() < deadline, f"{path} never appeared"
+        time.sleep(0.05)
+
+
+def stage_job(proc: subprocess.Popen) -> int:
+    """PID of the Python process running the stage script in the run's process group."""
+    for entry in Path("/proc").iterdir():
+        try:
+            argv = (entry / "cmdline").read_bytes().split(b"\0")
+            if (entry.name.isdigit() and os.getpgid(int(entry.name)) == proc.pid
+                    and Path(argv[0].decode()).name.startswith("python")
+                    and any(arg.endswith(b"stage.py") for arg in argv)):
+                return int(entry.name)
+        except (OSError, ProcessLookupError):
+            continue
+    raise AssertionError("no stage job is running")
+
+
+def kill_group(proc: subprocess.Popen) -> None:
+    """kill -9 whatever is left of the run (Snakemake, shells, jobs)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def seal(work: Path, artefact: str) -> str:
+    return read_h5(work / artefact)[1][MARK]
+
+
+def leftovers(work: Path) -> list[str]:
+    return [str(p.relative_to(work)) for p in (work / "results").rglob("*")
+            if p.name.endswith((".tmp", ".checkpoint.h5"))]
+
+
+@pytest.fixture(scope="module")
+def clean(tmp_path_factory) -> Path:
+    """One uninterrupted run of the model, synthesis, bounds and a short CFD run."""
+    work = copy_workflow(tmp_path_factory.mktemp("clean"))
+    short = changed_config(work, lambda c: c["cfd"].update(t_end=20.0, checkpoint_every=50))
+    (work / short).rename(work / CONFIG)
+    succeeded(run(work, CFD))
+    return work
+
+
+def copy_of(work: Path, tmp_path: Path, keep: tuple[str, ...] | None = ()) -> Path:
+    """A copy of a run with only the HDF5 files ``keep`` (all if None), mtimes kept."""
+    shutil.copytree(work.parent, tmp_path / "copy", symlinks=True)
+    copy = tmp_path / "copy" / work.name
+    for path in (copy / "results").rglob("*.h5"):
+        if keep is not None and str(path.relative_to(copy)) not in keep:
+            path.unlink()
+    return copy
+
+
+def kill_9(work: Path, target: str, kill_at: str, whole_run: bool) -> None:
+    """Run ``target`` and, once ``kill_at`` exists, kill -9 its job (``whole_run``: Snakemake
+    too).  The job's final rename blocks, so the kill finds its temporary file (or
+    checkpoint) written and the target not yet in place."""
+    proc = run(work, target, background=True, hold_rename=Path(target).name)
+    try:
+        wait_for(proc, work / kill_at)
+        if not whole_run:
+            os.kill(stage_job(proc), signal.SIGKILL)
+            assert proc.wait(timeout=120) != 0  # Snakemake saw the job die and stopped
+    finally:
+        kill_group(proc)
+    assert not (work / target).exists()
+    if whole_run:
+        succeeded(run(work, "--unlock"))  # what Snakemake asks for after it was killed
+
+
+@pytest.mark.parametrize(
+    "target,kill_at,keep,whole_run",
+    [
+        (MODEL, "results/models/.N24.h5.tmp", (), True),
+        (LQR, "results/synthesis/.lqr_N24.h5.tmp", (MODEL,), False),
+    ],
+    ids=["model+snakemake", "synthesis"],
+)
+def test_kill_9_during_a_stage_then_rerun_equals_a_clean_run(clean, tmp_path, target, kill_at,
+                                                            keep, whole_run):
+    work = copy_of(clean, tmp_path, keep)
+    kill_9(work, target, kill_at, whole_run)
+    succeeded(run(work, target))
+    assert seal(work, target) == seal(clean, target)
+    assert leftovers(work) == []
+
+
+@pytest.fixture(scope="module")
+def killed_cfd(clean, tmp_path_factory) -> Path:
+    """A CFD job killed with -9 after its first checkpoint."""
+    work = copy_of(clean, tmp_path_factory.mktemp("killed"), (MODEL, OL_BOUND, LQR, LQR_BOUND))
+    kill_9(work, CFD, CHECKPOINT, whole_run=False)
+    return work
+
+
+def test_kill_9_during_a_cfd_stage_resumes_and_equals_a_clean_run(killed_cfd, clean, tmp_path):
+    work = copy_of(killed_cfd, tmp_path, keep=None)
+    succeeded(run(work, CFD))
+    assert "resuming" in (work / "results/logs/cfd_lqr_m1.log").read_text()
+    assert seal(work, CFD) == seal(clean, CFD)
+    assert leftovers(work) == []
+
+
+def _truncate(path: Path) -> None:
+    with open(path, "r+b") as f:
+        f.truncate(1000)
+
+
+def _random_bytes_in_the_gain(path: Path) -> None:
+    with h5py.File(path) as f:
+        offset = f["K_complex"].id.get_offset()
+    with open(path, "r+b") as f:
+        f.seek(offset + 16)
+        f.write(np.random.default_rng(1).bytes(32))
+
+
+@pytest.mark.parametrize(
+    "damage,damaged,target,problem",
+    [
+        (_truncate, MODEL, LQR, "is unreadable (truncated, or not HDF5)"),
+        (_random_bytes_in_the_gain, LQR, LQR_BOUND, "is corrupt"),
+    ],
+    ids=["truncated", "corrupted"],
+)
+def test_damaged_artefact_is_refused_in_one_line_and_rebuilt_after_deleting_it(
+        clean, tmp_path, damage, damaged, target, problem):
+    work = copy_of(clean, tmp_path, (MODEL, LQR))
+    damage(work / damaged)
+    line = refusal(work, run(work, target))
+    assert f"{damaged} {problem}" in line and "delete it and rerun" in line
+    (work / damaged).unlink()
+    succeeded(run(work, target))
+    for artefact in (damaged, target):
+        assert seal(work, artefact) == seal(clean, artefact)
+
+
+def test_stale_checkpoint_after_a_config_change_is_not_resumed(killed_cfd, clean, tmp_path):
+    """Issue 9 item 1: kill after the first checkpoint, double energy.v_max, rerun."""
+    work = copy_of(killed_cfd, tmp_path, keep=None)
+    changed = changed_config(work, lambda c: c["energy"].update(v_max=2e-4), base=CONFIG)
+    succeeded(run(work, CFD, config=changed))
+    log = (work / "results/logs/cfd_lqr_m1.log").read_text()
+    assert "discarding checkpoint" in log and "resuming" not in log
+    recovered = read_h5(work / CFD)
+    assert recovered[1]["E0"] == pytest.approx(4 * read_h5(clean / CFD)[1]["E0"])
+    (work / CFD).unlink()  # a clean run of the changed config, on the same inputs
+    succeeded(run(work, CFD, config=changed))
+    assert seal(work, CFD) == recovered[1][MARK]
+
+
+def test_a_second_concurrent_run_is_refused_by_the_lock(clean, tmp_path):
+    work = copy_of(clean, tmp_path)
+    first = run(work, MODEL, background=True, hold_rename="N24.h5")
+    try:
+        wait_for(first, work / "results/models/.N24.h5.tmp")
+        second = run(work, LQR)
+        assert second.returncode != 0 and "cannot be locked" in second.stderr
+        assert not (work / LQR).exists()
+    finally:
+        kill_group(first)
+
+
+def test_full_disk_is_refused_in_one_line_and_leaves_nothing(clean, tmp_path):
+    work = copy_of(clean, tmp_path)
+    line = refusal(work, run(work, MODEL, enospc="N24.h5"))
+    assert "No space left on device" in line and ".N24.h5.tmp" in line
+    assert not (work / MODEL).exists() and leftovers(work) == []
+    succeeded(run(work, MODEL))
+    assert seal(work, MODEL) == seal(clean, MODEL)
