@@ -70,25 +70,13 @@ def _artefact(tmp_path):
     return path
 
 
-def _one_line_naming(path, err) -> str:
-    message = str(err.value)
-    assert "\n" not in message and message.startswith(f"{path} is ")
-    assert message.endswith("delete it and rerun")
-    return message
-
-
-def test_truncated_artefact_is_one_line_naming_it(tmp_path):
-    path = _artefact(tmp_path)
+def _truncate(path):
     with open(path, "r+b") as f:
         f.truncate(1000)
-    with pytest.raises(UnreadableFile) as err:
-        read_h5(path)
-    assert "unreadable" in _one_line_naming(path, err)
 
 
-def test_random_bytes_in_the_data_are_caught(tmp_path):
+def _random_bytes_in_the_data(path):
     """Bytes changed inside a dataset leave a readable HDF5 file with wrong numbers."""
-    path = _artefact(tmp_path)
     with h5py.File(path) as f:
         offset = f["A"].id.get_offset()
     with open(path, "r+b") as f:
@@ -96,16 +84,25 @@ def test_random_bytes_in_the_data_are_caught(tmp_path):
         f.write(np.random.default_rng(0).bytes(64))
     with h5py.File(path) as f:  # h5py itself does not notice
         assert f["A"][()].shape == (40, 100)
-    with pytest.raises(UnreadableFile) as err:
-        read_h5(path)
-    assert "corrupt" in _one_line_naming(path, err)
 
 
-def test_unsealed_file_is_incomplete(tmp_path):
-    path = _unsealed(tmp_path)
+def _rewrite_unsealed(path):
+    path.unlink()
+    with h5py.File(path, "w") as f:
+        f["A"] = np.ones(2)
+
+
+@pytest.mark.parametrize("damage,problem", [(_truncate, "unreadable"),
+                                            (_random_bytes_in_the_data, "corrupt"),
+                                            (_rewrite_unsealed, "incomplete")])
+def test_damaged_artefact_is_one_line_naming_it(tmp_path, damage, problem):
+    path = _artefact(tmp_path)
+    damage(path)
     with pytest.raises(UnreadableFile) as err:
         read_h5(path)
-    assert "incomplete" in _one_line_naming(path, err)
+    message = str(err.value)
+    assert "\n" not in message and message.startswith(f"{path} is {problem} (")
+    assert message.endswith("delete it and rerun")
 
 
 def test_missing_dataset_or_attribute_names_the_file(tmp_path):
@@ -124,12 +121,8 @@ def test_check_output_refuses_empty_and_unsealed_outputs(tmp_path):
     empty.touch()
     with pytest.raises(UnreadableFile, match="fig.pdf was written empty"):
         check_output(empty)
-    with pytest.raises(UnreadableFile, match="incomplete"):
-        check_output(_unsealed(tmp_path))
-
-
-def _unsealed(tmp_path):
-    path = tmp_path / "unsealed.h5"
-    with h5py.File(path, "w") as f:
+    unsealed = tmp_path / "unsealed.h5"
+    with h5py.File(unsealed, "w") as f:
         f["x"] = np.ones(2)
-    return path
+    with pytest.raises(UnreadableFile, match="incomplete"):
+        check_output(unsealed)
