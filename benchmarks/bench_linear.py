@@ -47,6 +47,14 @@ def main() -> None:
           f" ({reg.riccati.solver})")
     print(f"  closed-loop bound    {t_cl:7.3f} s   theta = {cl.theta:.4f} at {cl.t_max:.3f}")
     print(f"  LQE synthesis        {t_lqe:7.3f} s   residual = {est.riccati.residual:.2e}")
+    # issue 8: a 2-D wave, where epsilon(t) oscillates (targets: bound <= 0.5 s, LQR <= 3 s)
+    wave = build_model(FlowParameters(1.0, 0.0, 1000.0, args.N))
+    with threadpool_limits(1):
+        t_ol, ol = best_of(args.repeat, lambda: open_loop_bound(wave))
+        t_lqr, reg = best_of(args.repeat, lambda: lqr(wave, 128.0))
+    print(f"  (1, 0, 1000) bound   {t_ol:7.3f} s   theta = {ol.theta:.6f} at {ol.t_max:.4f}")
+    print(f"  (1, 0, 1000) LQR     {t_lqr:7.3f} s   residual = {reg.riccati.residual:.2e}"
+          f" ({reg.riccati.solver})")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ case:
   beta: 2.044
   reynolds: 5000.0
 outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
+discretisation: galerkin     # model (issue 8): galerkin (energy-consistent) | collocation | paper-points
 shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
 threads: 1                   # BLAS threads per job (multi-threaded OpenBLAS is slower here)
 published: data/published.yaml   # the paper's numbers, each with its source

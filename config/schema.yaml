@@ -26,7 +26,7 @@ definitions:
       ny: {type: integer, minimum: 8}
       nz: {type: integer, minimum: 4}
       stretching: {type: number, minimum: 0}
-required: [case, outputs, shear_stress, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
+required: [case, outputs, discretisation, shear_stress, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
 properties:
   case:
     type: object
@@ -38,6 +38,8 @@ properties:
       reynolds: {$ref: "#/definitions/positive"}
   outputs:
     enum: [streamwise, spanwise, both]
+  discretisation:
+    enum: [galerkin, collocation, paper-points]
   shear_stress:
     type: boolean
   threads:

@@ -138,7 +138,8 @@ def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] |
         "collocation_points_eta": model.collocation_points["eta"],
     }
     params = asdict(model.params) | {"outputs": model.outputs,
-                                     "shear_stress": bool(model.shear_stress)}
+                                     "shear_stress": bool(model.shear_stress),
+                                     "discretisation": model.discretisation}
     params |= dict(extra_params or {})
     write_h5(path, datasets, params)
 
@@ -156,4 +157,5 @@ def load_model(path: str | os.PathLike):
         squire_points=data["squire_points"],
         outputs=str(attrs["outputs"]),
         shear_stress=bool(attrs.get("shear_stress", False)),
+        discretisation=str(attrs["discretisation"]),
     )

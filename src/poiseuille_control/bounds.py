@@ -165,9 +165,11 @@ class TransientBound:
             (eps_scan[1:-1] >= eps_scan[:-2]) & (eps_scan[1:-1] >= eps_scan[2:])
         ) + 1
         for i in interior[np.argsort(eps_scan[interior])[::-1]]:
-            # max over [t_i-1, t_i+1] <= eps(t_i-1) e^{2 omega (t_i+1 - t_i-1)}
-            reachable = eps_scan[i - 1] * math.exp(2 * omega * (t_scan[i + 1] - t_scan[i - 1]))
-            if reachable <= best_eps:
+            # max over [t_i-1, t_i+1] <= eps(t_i-1) e^{2 omega (t_i+1 - t_i-1)}, in logs
+            log_reachable = math.log(max(eps_scan[i - 1], 1e-300)) + 2 * omega * (
+                t_scan[i + 1] - t_scan[i - 1]
+            )
+            if log_reachable <= math.log(best_eps):
                 continue
             t_opt, eps_opt = self._golden(t_scan[i - 1], t_scan[i], t_scan[i + 1], eps_scan[i])
             if eps_opt > best_eps:
@@ -338,5 +340,4 @@ def closed_loop_bound(model, K_complex: NDArray) -> FlowBound:
 
     ``K_complex`` acts on the complex paper states (see ``Regulator.K_complex``).
     """
-    A_cl = model.A_internal - model.B_internal @ (K_complex @ model.to_paper)
-    return flow_bound(model, A_cl, slice(0, model.layout.size))
+    return flow_bound(model, model.closed_loop(K_complex), slice(0, model.layout.size))

@@ -65,7 +65,7 @@ def simulate_state_feedback(
     wall = model.layout.wall
     # augment with the integrals of the wall velocities: d/dt q = [v_u, v_l]
     M = np.zeros((n + 2, n + 2), dtype=complex)
-    M[:n, :n] = model.A_internal - model.B_internal @ K_int
+    M[:n, :n] = model.closed_loop(K_complex)
     M[n:, :n][:, wall] = np.eye(2)
     z0 = np.concatenate([model.from_paper @ x0, [0.0, 0.0]])
     states = propagate(M, z0, dt, n_steps)
@@ -95,11 +95,10 @@ def simulate_estimator(
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
-    A, B = model.A_internal, model.B_internal
-    L_int = model.from_paper @ L_complex
-    LC = L_int @ model.C_internal
-    BK = np.zeros((n, n)) if K_complex is None else B @ (K_complex @ model.to_paper)
-    M = np.block([[A, -BK], [LC, A - BK - LC]])
+    A = model.A_internal
+    LC = model.injection_internal(L_complex)
+    BK = np.zeros((n, n)) if K_complex is None else model.feedback_internal(K_complex)
+    M = np.block([[A, -BK], [LC, A - BK - LC]])  # eq. 17
     z0 = np.concatenate([model.from_paper @ x0, np.zeros(n)])
     states = propagate(M, z0, dt, n_steps)
     S = energy_factor(model, "internal")

@@ -17,11 +17,16 @@ coefficients and the two highest vorticity coefficients are eliminated exactly b
 conditions, so every state vector satisfies them rigorously.  Inputs are the rates of change
 of the wall velocities, u = d/dt [v_u, v_l], so the model contains two integrators.
 
-Collocation: the Squire equation holds at the N - 1 interior Gauss-Lobatto points
-cos(pi k/N).  The OS equation holds at the N - 3 interior Gauss-Lobatto points of degree
-N - 2, cos(pi j/(N-2)), j = 1..N-3.  Collocating OS instead at cos(pi k/N), k = 2..N-2 (the
-paper's wording) produces spurious complex eigenvalue pairs for alpha = 0 that the worst-case
-search exploits; the interior points of the lower degree give a spectrum free of them.
+Discretisation (issue 8).  The default, ``"galerkin"``, projects both equations onto the trial
+space in the energy inner product (test space = trial space, exact Gauss-Legendre
+quadrature).  Then x^H Q dx/dt = <x, L x>_E exactly, so the discrete energy obeys the
+Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time growth, and
+transient growth converges spectrally in N at every (alpha, beta, R).  The strong-form
+options are kept for comparison: ``"collocation"`` puts OS at the N - 3 interior
+Gauss-Lobatto points of degree N - 2 (free of spurious complex modes at alpha = 0) and
+``"paper-points"`` at cos(pi k/N), k = 2..N-2 (the paper's wording); both put Squire at the
+N - 1 interior points cos(pi k/N).  Their numerical abscissa in the energy norm grows like
+N^4, which makes bounds at alpha != 0 garbage.
 
 Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise component,
 default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.  They are shear
@@ -219,6 +224,22 @@ class PlantModel:
     def A_velocity_internal(self) -> NDArray[np.complex128]:
         sl = self.layout.interior
         return self.A_internal[sl, sl]
+
+    def feedback_internal(self, K_complex: NDArray) -> NDArray[np.complex128]:
+        """B K in the internal basis for a gain K acting on the complex paper states."""
+        return self.B_internal @ (np.asarray(K_complex) @ self.to_paper)
+
+    def injection_internal(self, L_complex: NDArray) -> NDArray[np.complex128]:
+        """L C in the internal basis for an estimator gain L of the complex paper states."""
+        return (self.from_paper @ np.asarray(L_complex)) @ self.C_internal
+
+    def closed_loop(self, K_complex: NDArray) -> NDArray[np.complex128]:
+        """A - B K (eq. 8), internal basis: the one place the state-feedback loop is built."""
+        return self.A_internal - self.feedback_internal(K_complex)
+
+    def estimator_error(self, L_complex: NDArray) -> NDArray[np.complex128]:
+        """A - L C (eq. 18), internal basis: the estimator error dynamics (poles of the LQE)."""
+        return self.A_internal - self.injection_internal(L_complex)
 
     def profiles(self, x: NDArray, y: NDArray, max_order: int = 1) -> dict[str, NDArray]:
         """Fourier-coefficient profiles of a paper state (or columns of states) at points ``y``.

@@ -224,7 +224,7 @@ def modal_analysis(
         bound = open_loop_bound(model) if bound is None else bound
     else:
         system, states = "LQR", slice(0, layout.size)
-        A = model.A_internal - model.B_internal @ (np.asarray(K_complex) @ model.to_paper)
+        A = model.closed_loop(K_complex)
         bound = closed_loop_bound(model, K_complex) if bound is None else bound
     factor = energy_factor(model, "internal")[:, states]
     eig = energy_eigenvectors(A, factor)

@@ -56,10 +56,12 @@ def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
 
 
 def model_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
-                outputs: str = "streamwise", shear_stress: bool = False) -> None:
+                outputs: str = "streamwise", shear_stress: bool = False,
+                discretisation: str = "galerkin") -> None:
     """Model build (section 3): A, B, C, Q, T_cp of one discretisation."""
     params = FlowParameters(alpha, beta, reynolds, int(N))
-    save_model(output, build_model(params, outputs, shear_stress=bool(shear_stress)))
+    save_model(output, build_model(params, outputs, shear_stress=bool(shear_stress),
+                                   discretisation=discretisation))
 
 
 def open_loop_bound_stage(model_path: str, output: str, v_max: float = 1e-4) -> None:
@@ -113,8 +115,8 @@ def lqe_stage(model_path: str, output: str, s: float, process_noise: str) -> Non
     """LQE gain (section 4.2) with residual, slowest estimator pole and theta_Error (eq. 31)."""
     model = load_model(model_path)
     est = lqe(model, float(s), process_noise)
-    A_err = model.A_internal - (model.from_paper @ est.L_complex) @ model.C_internal
-    poles = np.linalg.eigvals(A_err)
+    A_err = model.estimator_error(est.L_complex)
+    poles = est.poles
     error_bound = diachronic_bound(A_err, factor=energy_factor(model, "internal"))
     write_h5(
         output,
@@ -303,7 +305,7 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
         for s in s_values:
             est = lqe(model, float(s), kind)
             sim = simulate_estimator(model, est.L_complex, x0, dt, t_end)
-            poles = np.linalg.eigvals(model.A - est.L_complex @ model.C)
+            poles = est.poles
             for key, value in (("theta_est", sim["E_est"].max()),
                                ("theta_error", sim["E_error"].max()),
                                ("slowest_pole", poles.real.max()),

@@ -206,6 +206,7 @@ class Estimator:
     riccati: RiccatiSolution
     s: float
     process_noise: str
+    poles: NDArray[np.complex128]  # eigenvalues of A - L C, as python-control's lqe returns
 
 
 def lqe(
@@ -229,5 +230,6 @@ def lqe(
     solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers, LQE_RESIDUAL_MAX)
     _require_residual(solution, LQE_RESIDUAL_MAX, f"LQE for s = {s:g}, N = {model.params.N}")
     L_cp = complex_form(solution.P) @ C_cp.conj().T / s
-    L_internal = T_inv @ L_cp
-    return Estimator(model.to_paper @ L_internal, solution, s, process_noise_kind)
+    L_complex = model.to_paper @ (T_inv @ L_cp)
+    poles = np.linalg.eigvals(model.estimator_error(L_complex))
+    return Estimator(L_complex, solution, s, process_noise_kind, poles)

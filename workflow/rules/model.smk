@@ -11,6 +11,7 @@ rule model:
         reynolds=CASE["reynolds"],
         outputs=config["outputs"],
         shear_stress=config["shear_stress"],
+        discretisation=config["discretisation"],
         N=lambda wc: int(wc.N),
     threads: config["threads"]
     resources:
