@@ -24,6 +24,7 @@ from .h5store import MARK
 from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
 from .model import FlowParameters, build_model
 from .modes import modal_analysis
+from .readings import reading_rows, readings_csv, readings_markdown
 from .synthesis import lqe, lqr
 from .tables import (
     comparison_rows,
@@ -191,6 +192,20 @@ def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_si
     rows = comparison_rows(_published(published)["table2"],
                            table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate))
     write_table(rows, csv_path, md_path, "Table 2: θ and θ_Est by linear simulation")
+
+
+def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: float,
+                          beta: float, reynolds: float, N: int, r: float, s: float,
+                          process_noise: str, dt: float, t_end: float, discretisation: str,
+                          measurement: str, theta_est: str) -> None:
+    """Table 2's estimator entries for every discretisation and reading (issue 10)."""
+    rows = reading_rows(_published(published)["table2"], FlowParameters(alpha, beta, reynolds,
+                        int(N)), r, s, process_noise, dt, t_end,
+                        {"discretisation": discretisation, "measurement": measurement,
+                         "theta_est": theta_est})
+    write_text(csv_path, readings_csv(rows))
+    write_text(md_path, readings_markdown(
+        rows, "Table 2 estimator entries under each reading (linear simulation)"))
 
 
 def figure_stage(figure: str, output_png: str, output_pdf: str, **inputs: str) -> None:

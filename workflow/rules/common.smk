@@ -119,7 +119,7 @@ def figure_files(names):
 
 def all_targets():
     targets = figure_files(FIGURES)
-    tables = ("table1", "table2", "table3", "text", "cfd_grid_convergence")
+    tables = ("table1", "table2", "table2_readings", "table3", "text", "cfd_grid_convergence")
     targets += [f"{RESULTS}/tables/{t}.{ext}" for t in tables for ext in ("csv", "md")]
     return targets + [f"{RESULTS}/tables/summary.md"]
 

@@ -51,7 +51,8 @@ rule table2:
 rule summary:
     input:
         **{name: f"{RESULTS}/tables/{name}.md"
-           for name in ("table1", "table2", "table3", "text", "cfd_grid_convergence")},
+           for name in ("table1", "table2", "table2_readings", "table3", "text",
+                        "cfd_grid_convergence")},
     output:
         summary=f"{RESULTS}/tables/summary.md",
     params:
@@ -91,5 +92,39 @@ rule table_text:
         f"{RESULTS}/logs/table_text.log",
     benchmark:
         f"{RESULTS}/benchmarks/table_text.tsv"
+    script:
+        "../scripts/stage.py"
+
+
+# Table 2's estimator entries for each discretisation, measurement and theta_Est definition
+# (issue 10): the adopted reading beside the literal ones.
+rule table2_readings:
+    input:
+        published=config["published"],
+    output:
+        csv_path=f"{RESULTS}/tables/table2_readings.csv",
+        md_path=f"{RESULTS}/tables/table2_readings.md",
+    params:
+        stage="table2_readings_stage",
+        alpha=CASE["alpha"],
+        beta=CASE["beta"],
+        reynolds=CASE["reynolds"],
+        N=N_PROD,
+        r=config["lqr"]["r"],
+        s=config["lqe"]["s"],
+        process_noise=LQE_KIND,
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+        discretisation=config["discretisation"],
+        measurement="both-stresses" if config["outputs"] == "both" else "streamwise-rate",
+        theta_est=config["lqe"].get("theta_est", "E_est"),
+    threads: config["threads"]
+    resources:
+        runtime=scaled(20),
+        mem_mb=scaled(2000),
+    log:
+        f"{RESULTS}/logs/table2_readings.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table2_readings.tsv",
     script:
         "../scripts/stage.py"

@@ -1,0 +1,103 @@
+"""Table 2's estimator entries under every reading the paper leaves open (issue 10).
+
+The paper does not say which wall shear the estimator measures, in which units, nor how
+Table 2's theta_Est is defined (section 5.1 says the error energy; its numbers look like
+the estimated energy), and its collocation points admit two readings.  This module
+recomputes the three estimator-dependent entries of Table 2 (OL-LQE theta_Est, LQG theta,
+LQG theta_Est) for each combination, so the adopted reading is shown beside the literal ones.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from .bounds import closed_loop_bound, open_loop_bound
+from .linsim import peak, simulate_estimator
+from .model import DISCRETISATIONS, FlowParameters, build_model
+from .synthesis import lqe, lqr
+
+# name -> (outputs, shear_stress, what it is)
+MEASUREMENTS: dict[str, tuple[str, bool, str]] = {
+    "both-stresses": ("both", True, "du/dy and dw/dy as stresses (1/R) d/dy: adopted, "
+                                    "chosen by matching Table 2 (docs/lqe_readings.md)"),
+    "streamwise-rate": ("streamwise", False, "du/dy as a shear rate: the former default"),
+}
+# Table 2's theta_Est as the peak of: E_est (adopted, matches the numbers) or E_error (sec. 5.1)
+THETA_EST_DEFINITIONS = {
+    "E_est": "estimated energy (adopted)",
+    "E_error": "error energy (sec. 5.1)",
+}
+
+
+def estimator_entries(params: FlowParameters, discretisation: str, measurement: str, r: float,
+                      s: float, process_noise: str, dt: float, t_end: float,
+                      lqg_start: str = "lqr") -> dict[str, float]:
+    """OL-LQE and LQG peaks by linear simulation from zero estimates for one reading."""
+    outputs, shear_stress, _ = MEASUREMENTS[measurement]
+    model = build_model(params, outputs, shear_stress=shear_stress, discretisation=discretisation)
+    regulator = lqr(model, r)
+    estimator = lqe(model, s, process_noise)
+    x_ol = open_loop_bound(model).x_worst
+    x_lqg = closed_loop_bound(model, regulator.K_complex).x_worst if lqg_start == "lqr" else x_ol
+    ol = simulate_estimator(model, estimator.L_complex, x_ol, dt, t_end)
+    lqg = simulate_estimator(model, estimator.L_complex, x_lqg, dt, t_end, regulator.K_complex)
+    values = {"lqg_theta": peak(lqg["t"], lqg["E"])[0]}
+    for definition in THETA_EST_DEFINITIONS:
+        values[f"ol_lqe_theta_est[{definition}]"] = peak(ol["t"], ol[definition])[0]
+        values[f"lqg_lqe_theta_est[{definition}]"] = peak(lqg["t"], lqg[definition])[0]
+    return values
+
+
+def reading_rows(published: Mapping[str, float], params: FlowParameters, r: float, s: float,
+                 process_noise: str, dt: float, t_end: float, adopted: Mapping[str, str],
+                 discretisations: Sequence[str] = DISCRETISATIONS,
+                 measurements: Sequence[str] = tuple(MEASUREMENTS)) -> list[dict]:
+    """One row per (discretisation, measurement, theta_Est definition, quantity)."""
+    rows = []
+    for discretisation in discretisations:
+        for measurement in measurements:
+            values = estimator_entries(params, discretisation, measurement, r, s,
+                                       process_noise, dt, t_end)
+            for key, value in values.items():
+                quantity, _, definition = key.partition("[")
+                definition = definition.rstrip("]") or "-"
+                paper = float(published[quantity])
+                is_default = (discretisation == adopted["discretisation"]
+                              and measurement == adopted["measurement"]
+                              and definition in ("-", adopted["theta_est"]))
+                rows.append({
+                    "quantity": quantity, "discretisation": discretisation,
+                    "measurement": measurement, "theta_est": definition,
+                    "default": "yes" if is_default else "",
+                    "paper": paper, "reproduced": value,
+                    "rel_error": (value - paper) / paper if math.isfinite(value) else math.nan,
+                })
+    return rows
+
+
+def readings_csv(rows: list[dict]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+def readings_markdown(rows: list[dict], title: str) -> str:
+    lines = [f"### {title}", "",
+             "| quantity | discretisation | measurement | θ_Est as | default | paper | "
+             "reproduced | rel. error |", "|---|---|---|---|---|---:|---:|---:|"]
+    for row in rows:
+        rel = "n/a" if np.isnan(row["rel_error"]) else f"{100 * row['rel_error']:+.2f} %"
+        lines.append(f"| `{row['quantity']}` | {row['discretisation']} | {row['measurement']} "
+                     f"| {row['theta_est']} | {row['default']} | {row['paper']:.6g} "
+                     f"| {row['reproduced']:.6g} | {rel} |")
+    legend = [f"- `{k}`: {v[2]}" for k, v in MEASUREMENTS.items()]
+    legend += [f"- θ_Est as `{k}`: {v}" for k, v in THETA_EST_DEFINITIONS.items()]
+    return "\n".join(lines + [""] + legend) + "\n"

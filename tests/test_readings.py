@@ -1,0 +1,29 @@
+"""Table 2 under every reading (issue 10): structure, defaults and the physics of E_error."""
+
+import numpy as np
+
+from poiseuille_control.model import FlowParameters
+from poiseuille_control.readings import reading_rows, readings_csv, readings_markdown
+
+PUBLISHED = {"ol_lqe_theta_est": 4235.73, "lqg_theta": 937.0, "lqg_lqe_theta_est": 729.3}
+
+
+def test_every_reading_is_a_row_and_one_is_the_default():
+    rows = reading_rows(PUBLISHED, FlowParameters(0.0, 2.044, 5000.0, 20), 128.0, 2**-6,
+                        "tuned-outer", 5.0, 1000.0,
+                        {"discretisation": "galerkin", "measurement": "both-stresses",
+                         "theta_est": "E_est"})
+    assert len(rows) == 3 * 2 * 5
+    defaults = [r for r in rows if r["default"]]
+    assert sorted(r["quantity"] for r in defaults) == sorted(PUBLISHED)
+    assert all(r["discretisation"] == "galerkin" for r in defaults)
+    # zero initial estimates: E_error(0) = E(0) = 1, E_est(0) = 0, so the two theta_Est differ
+    errors = [r["reproduced"] for r in rows if r["theta_est"] == "E_error"]
+    assert min(errors) >= 1.0 - 1e-9
+    est = {(r["discretisation"], r["measurement"], r["quantity"]): r["reproduced"]
+           for r in rows if r["theta_est"] == "E_est"}
+    err = {(r["discretisation"], r["measurement"], r["quantity"]): r["reproduced"]
+           for r in rows if r["theta_est"] == "E_error"}
+    assert all(not np.isclose(est[k], err[k], rtol=1e-3) for k in est)
+    assert readings_csv(rows).count("\n") == len(rows) + 1
+    assert "default" in readings_markdown(rows, "t")
