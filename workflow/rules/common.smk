@@ -6,6 +6,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 from snakemake.utils import validate
+from poiseuille_control.plots import FIGURE_NAMES
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
@@ -110,7 +111,7 @@ CASE = config["case"]
 N_PROD = config["N"]["production"]
 LQE_KIND = config["lqe"]["process_noise"]
 LQE_KINDS = sorted({LQE_KIND, config["lqe"]["compare_with"]})
-FIGURES = [f"fig{n:02d}" for n in range(1, 20)] + ["fig_lqe_sweep"]
+FIGURES = list(FIGURE_NAMES)  # poiseuille_control.plots: the one figure registry
 
 
 def figure_files(names):

@@ -33,6 +33,10 @@ _LOCATIONS = {
 }
 
 
+# The one list of figures: the workflow's figure rules are made from it.
+FIGURE_NAMES: tuple[str, ...] = tuple(_LOCATIONS)
+
+
 class _Registry(dict):
     def __missing__(self, name: str) -> Callable:
         if name not in _LOCATIONS:
