@@ -331,7 +331,9 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
 
 
 def text_table_stage(published: str, csv_path: str, md_path: str, window: float,
+                     s: float | None = None, process_noise: str | None = None,
                      **artefacts: str) -> None:
-    """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals)."""
-    rows = text_rows(_published(published), text_values(artefacts, window))
+    """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals,
+    where the chosen s sits in the s-sweep)."""
+    rows = text_rows(_published(published), text_values(artefacts, window, s, process_noise))
     write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics")

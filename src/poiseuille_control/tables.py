@@ -139,9 +139,15 @@ def table3_values(published: list[dict], runs: Mapping[str, str],
     return paper, reproduced
 
 
-def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]:
+def text_values(artefacts: Mapping[str, str], window: float, s: float | None = None,
+                process_noise: str | None = None) -> dict[str, float]:
     """Numbers quoted in the paper's text (published.yaml 'text', 'nonlinear_text') and
-    diagnostics without a published value ('extra.*'), all from the artefacts."""
+    diagnostics without a published value ('extra.*'), all from the artefacts.
+
+    With the s-sweep artefact, ``s`` and ``process_noise``: how close the chosen s is to the
+    lowest theta_Est (section 6.2) under both definitions, as theta_Est(s) / min over s and
+    the minimising s.
+    """
 
     def load(name):
         return read_h5(artefacts[name])[0]
@@ -179,6 +185,14 @@ def text_values(artefacts: Mapping[str, str], window: float) -> dict[str, float]
     values["extra.slowest_estimator_pole"] = float(np.real(lqe_data["slowest_pole"]))
     values["extra.lqe_riccati_residual"] = float(lqe_data["residual"])
     values["extra.lqr_riccati_residual"] = float(load("lqr")["residual"])
+    if "lqe_sweep" in artefacts and s is not None:
+        sweep = load("lqe_sweep")
+        s_values = np.asarray(sweep["s"])
+        chosen = int(np.argmin(np.abs(np.log(s_values / s))))
+        for definition in ("theta_est", "theta_error"):
+            theta = np.asarray(sweep[f"{process_noise}/{definition}"])
+            values[f"extra.s_sweep.{definition}_at_s_over_min"] = float(theta[chosen] / theta.min())
+            values[f"extra.s_sweep.{definition}_argmin_s"] = float(s_values[np.argmin(theta)])
     return values
 
 

@@ -80,6 +80,7 @@ rule table_text:
         cfd_lqr_m10000=f"{RESULTS}/cfd/lqr_m10000.h5",
         cfd_ol_m10000=f"{RESULTS}/cfd/ol_m10000.h5",
         cfd_ol_m5625=f"{RESULTS}/cfd/ol_m5625.h5",
+        lqe_sweep=f"{RESULTS}/synthesis/lqe_sweep_N{N_PROD}.h5",
     output:
         csv_path=report(
             f"{RESULTS}/tables/text.csv", caption="../report/table.rst", category="Tables"
@@ -88,6 +89,8 @@ rule table_text:
     params:
         stage="text_table_stage",
         window=config["cfd"]["table_window"],
+        s=config["lqe"]["s"],
+        process_noise=LQE_KIND,
     log:
         f"{RESULTS}/logs/table_text.log",
     benchmark:

@@ -43,20 +43,26 @@ def figure2(data: dict, stem) -> None:
 
 
 def figure_lqe_sweep(data: dict, stem) -> None:
-    """Beyond the paper: theta_Est and the slowest estimator pole against s, several N."""
-    fig, axes = plt.subplots(2, 1, figsize=(8.0, 7.5), sharex=True)
-    fig.suptitle("LQE estimated energy bound θ_Est (peak E_est from X_worst, zero initial\n"
-                 "estimates) and slowest estimator pole vs s", fontsize=10)
+    """Beyond the paper: theta_Est under both definitions and the slowest estimator pole
+    against s, several N (section 6.2 picks s = 2^-6 as "close to the lowest" theta_Est)."""
+    fig, axes = plt.subplots(3, 1, figsize=(8.0, 10.0), sharex=True)
+    fig.suptitle("LQE from X_worst with zero initial estimates, against s:\n"
+                 r"$\theta_{Est}$ as peak $E_{est}$ (adopted), as peak $E_{error}$ (§5.1), "
+                 "and the slowest estimator pole", fontsize=10)
     for N, d in _by_N(data):
         for kind, style in zip(json.loads(d["attrs"]["kinds"]), ("-", "--"), strict=False):
-            axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3,
-                           label=f"{kind}, N = {N}")
-            axes[1].semilogx(d["s"], d[f"{kind}/slowest_pole"], style, marker="o", ms=3,
-                             label=f"{kind}, N = {N}")
-    axes[0].set_ylabel("θ_Est")
-    axes[1].set_ylabel("max Re λ(A − LC)")
-    axes[1].set_xlabel("measurement noise weight s")
+            label = f"{kind}, N = {N}"
+            axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3, label=label)
+            axes[1].loglog(d["s"], d[f"{kind}/theta_error"], style, marker="o", ms=3,
+                           label=label)
+            axes[2].semilogx(d["s"], d[f"{kind}/slowest_pole"], style, marker="o", ms=3,
+                             label=label)
+    axes[0].set_ylabel(r"$\max_t E_{est}$")
+    axes[1].set_ylabel(r"$\max_t E_{error}$")
+    axes[2].set_ylabel(r"$\max\,\mathrm{Re}\,\lambda(A - LC)$")
+    axes[2].set_xlabel("measurement noise weight $s$")
     for ax in axes:
+        ax.axvline(2.0**-6, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7, ncol=2)
+    axes[0].legend(fontsize=7, ncol=2, loc="best")
     save(fig, stem)
