@@ -11,11 +11,15 @@ S Psi = U R of the energy factor (Q = S^H S), Psi^H Q Psi = R^H R and
 
     epsilon(t) = max zeta = sigma_max^2(R e^{Lambda t} R^-1),
 
-so the exponential stays diagonal (scalars, as in eq. 26) and Q itself is never inverted.  A
-scan over a logarithmic-plus-linear time grid locates every local maximum; golden-section
-searches (scipy.optimize.minimize_scalar) refine the best brackets.  If the eigenvector basis
-is too ill-conditioned (A defective or nearly so) the same search runs on
-sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
+so the exponential stays diagonal (scalars, as in eq. 26) and Q itself is never inverted.
+The search (:meth:`TransientBound.search`) rests on two rigorous facts: epsilon is
+sub-multiplicative, so a horizon T with epsilon(T) < 1 bounds every later time; and
+epsilon(t + h) <= epsilon(t) e^{2 omega h} with omega the numerical abscissa in the energy
+norm, which rules out early times and local maxima that cannot beat the best one found.  A
+uniform scan resolving the beats of epsilon(t) (alpha != 0) brackets the local maxima;
+golden-section searches (scipy.optimize.minimize_scalar) refine every one not ruled out.  If
+the eigenvector basis is too ill-conditioned (A defective or nearly so) the same search runs
+on sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
 """
 
 from __future__ import annotations
