@@ -73,6 +73,8 @@ def test_open_loop_estimator_keeps_the_walls_still(closed_loop_state):
     fields, _ = initial_fields(m, x, grid, 1e-6)
     est = EstimatorFeedback(m, grid, lqe(m, 2**-6, "tuned-outer").L_complex, 0.1, np.zeros(2))
     assert est(0.0, fields) == (0j, 0j)
+    assert not np.any(est.x_hat)  # estimates start at zero; Y(0) is only stored
+    assert est(0.1, fields) == (0j, 0j)
     assert np.any(est.x_hat != 0)
 
 
@@ -80,3 +82,22 @@ def test_streamwise_varying_models_are_rejected():
     m = build_model(FlowParameters(1.0, 2.0, 1000.0, 12))
     with pytest.raises(ValueError, match="alpha must be 0"):
         StateProjection(m, make_grid(16, 8, 2.0))
+
+
+def test_first_order_hold_is_exact_for_a_linear_measurement():
+    from scipy.integrate import solve_ivp
+
+    from poiseuille_control.cfd.coupling import first_order_hold
+
+    rng = np.random.default_rng(3)
+    F = rng.normal(size=(3, 3)) - 3 * np.eye(3) + 1j * rng.normal(size=(3, 3))
+    B, L = rng.normal(size=(3, 1)), rng.normal(size=(3, 2))
+    x0, u = rng.normal(size=3) + 0j, np.array([0.7])
+    y0, y1, dt = np.array([1.0, -2.0]), np.array([0.5, 3.0]), 0.3
+
+    def rhs(t, x):
+        return F @ x + B @ u + L @ (y0 + (y1 - y0) * t / dt)
+
+    exact = solve_ivp(rhs, (0, dt), x0, rtol=1e-12, atol=1e-14).y[:, -1]
+    Phi, Gu, G0, G1 = first_order_hold(F, B, L, dt)
+    np.testing.assert_allclose(Phi @ x0 + Gu @ u + G0 @ y0 + G1 @ y1, exact, rtol=1e-9)

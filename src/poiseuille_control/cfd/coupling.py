@@ -97,15 +97,41 @@ def measured_outputs(model: PlantModel, fields: Fields, grid: Grid) -> NDArray:
 
 
 class _WallIntegrator:
-    """Wall velocities: the controls are their rates of change (eq. 5), integrated per step."""
+    """Wall velocities from their rates of change, the controls of eq. 5, by Adams-Bashforth 2.
+
+    The rate r^n is known at t^n only (it is computed from the state there), so the step to
+    t^{n+1} extrapolates it to the midpoint, ``(3 r^n - r^{n-1}) / 2``: second order, like the
+    solver's AB2 convection (explicit Euler on the first step, which has no history).  The rate
+    held over the step, ``held = (wall^{n+1} - wall^n) / dt``, is what an estimator must be fed
+    to keep its wall states on the applied ones.
+    """
 
     def __init__(self, dt: float, wall: NDArray):
         self.dt = dt
         self.wall = np.asarray(wall, dtype=complex).copy()
+        self.previous_rate: NDArray | None = None
+        self.held = np.zeros(2, dtype=complex)
 
     def advance(self, rate: NDArray) -> tuple[complex, complex]:
-        self.wall = self.wall + self.dt * rate
+        rate = np.asarray(rate, dtype=complex)
+        previous = rate if self.previous_rate is None else self.previous_rate
+        self.held = 1.5 * rate - 0.5 * previous
+        self.previous_rate = rate.copy()
+        self.wall = self.wall + self.dt * self.held
         return complex(self.wall[0]), complex(self.wall[1])
+
+    def get_state(self) -> dict[str, NDArray]:
+        started = self.previous_rate is not None
+        return {"wall": self.wall.copy(), "held": self.held.copy(),
+                "previous_rate": self.previous_rate.copy() if started else np.zeros(2, complex),
+                "has_previous_rate": np.array(started)}
+
+    def set_state(self, state: dict[str, NDArray]) -> None:
+        self.wall = np.asarray(state["wall"], dtype=complex).copy()
+        self.held = np.asarray(state["held"], dtype=complex).copy()
+        started = bool(np.asarray(state["has_previous_rate"]))
+        self.previous_rate = (np.asarray(state["previous_rate"], dtype=complex).copy()
+                              if started else None)
 
 
 class StateFeedback:
@@ -128,20 +154,44 @@ class StateFeedback:
         return {"E_states": self.projection.energy(x), "control_upper": complex(self.last_rate[0])}
 
     def get_state(self) -> dict[str, NDArray]:
-        return {"wall": self.integrator.wall.copy(), "last_rate": self.last_rate.copy()}
+        return self.integrator.get_state() | {"last_rate": self.last_rate.copy()}
 
     def set_state(self, state: dict[str, NDArray]) -> None:
-        self.integrator.wall = np.asarray(state["wall"], dtype=complex)
+        self.integrator.set_state(state)
         self.last_rate = np.asarray(state["last_rate"], dtype=complex)
+
+
+def first_order_hold(F: NDArray, B: NDArray, L: NDArray, dt: float
+                     ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Exact step of ``dx/dt = F x + B u + L y`` with u held and y linear over the step.
+
+    Returns ``(Phi, Gamma_u, Gamma_0, Gamma_1)`` with
+    ``x^{n+1} = Phi x^n + Gamma_u u + Gamma_0 y^n + Gamma_1 y^{n+1}``, from one matrix
+    exponential of the system augmented by u, y and the slope of y (constant over the step).
+    Exact integration is stable for any dt, whatever the stiffness of F; the linear y makes
+    the step second order in the sampled measurement (a zero-order hold is first order).
+    """
+    n, m, p = F.shape[0], B.shape[1], L.shape[1]
+    size = n + m + 2 * p
+    M = np.zeros((size, size), dtype=complex)
+    M[:n, :n] = F
+    M[:n, n : n + m] = B
+    M[:n, n + m : n + m + p] = L
+    M[n + m : n + m + p, n + m + p :] = np.eye(p)
+    E = sla.expm(M * dt)
+    Phi, Gamma_u = E[:n, :n], E[:n, n : n + m]
+    Gamma_y, Gamma_slope = E[:n, n + m : n + m + p], E[:n, n + m + p :] / dt
+    return Phi, Gamma_u, Gamma_y - Gamma_slope, Gamma_slope
 
 
 class EstimatorFeedback:
     """LQE estimator fed by the measured wall shear (eq. 12); LQG control u = -K X_hat.
 
     With ``K_complex`` None the walls stay still (open loop) and the estimator only
-    observes.  The estimator is integrated exactly over each step with the measurement held
-    (zero-order hold): unconditionally stable for its stiff, fast poles (||LC|| ~ 1e7), the
-    role the paper's implicit scheme plays.  Estimates start at zero.
+    observes.  At each sample t^n the estimate is advanced from t^{n-1} by the exact solution
+    of eq. 12 with the measurement interpolated linearly between Y^{n-1} and Y^n and the
+    control held at the rate the wall integrator applied (:func:`first_order_hold`); the
+    control for the next step then uses the estimate at t^n.  Estimates start at zero.
     """
 
     def __init__(self, model: PlantModel, grid: Grid, L_complex: NDArray, dt: float,
@@ -150,33 +200,41 @@ class EstimatorFeedback:
         self.projection = StateProjection(model, grid)
         A, B, C = model.A_internal, model.B_internal, model.C_internal
         L = model.from_paper @ L_complex
-        n, m, p = A.shape[0], B.shape[1], C.shape[0]
-        M = np.zeros((n + m + p, n + m + p), dtype=complex)
-        M[:n, :n] = A - L @ C
-        M[:n, n : n + m] = B
-        M[:n, n + m :] = L
-        E = sla.expm(M * dt)
-        self._Phi, self._Gamma_u, self._Gamma_y = E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
+        self._Phi, self._Gamma_u, self._Gamma_0, self._Gamma_1 = first_order_hold(
+            A - L @ C, B, L, dt)
         self.K = None if K_complex is None else K_complex @ model.to_paper
         self.integrator = _WallIntegrator(dt, wall0)
-        self.x_hat = np.zeros(n, dtype=complex)
+        self.x_hat = np.zeros(A.shape[0], dtype=complex)
+        self.y_last: NDArray | None = None  # the measurement x_hat has seen last
+
+    def _estimate(self, y: NDArray) -> NDArray:
+        """The estimate at the time of the measurement ``y`` (the next sample)."""
+        if self.y_last is None:
+            return self.x_hat
+        return (self._Phi @ self.x_hat + self._Gamma_u @ self.integrator.held
+                + self._Gamma_0 @ self.y_last + self._Gamma_1 @ y)
 
     def __call__(self, t: float, fields: Fields) -> tuple[complex, complex]:
         y = measured_outputs(self.model, fields, self.grid)
-        rate = np.zeros(2, dtype=complex) if self.K is None else -self.K @ self.x_hat
-        self.x_hat = self._Phi @ self.x_hat + self._Gamma_u @ rate + self._Gamma_y @ y
+        self.x_hat, self.y_last = self._estimate(y), y
         if self.K is None:
             return complex(self.integrator.wall[0]), complex(self.integrator.wall[1])
-        return self.integrator.advance(rate)
+        return self.integrator.advance(-self.K @ self.x_hat)
 
     def record(self, t: float, fields: Fields) -> dict[str, float]:
         x = self.projection(fields, tuple(self.integrator.wall))
-        return {"E_states": self.projection.energy(x),
-                "E_est": self.projection.energy(self.x_hat)}
+        x_hat = self._estimate(measured_outputs(self.model, fields, self.grid))
+        return {"E_states": self.projection.energy(x), "E_est": self.projection.energy(x_hat)}
 
     def get_state(self) -> dict[str, NDArray]:
-        return {"wall": self.integrator.wall.copy(), "x_hat": self.x_hat.copy()}
+        started = self.y_last is not None
+        p = self.model.C_internal.shape[0]
+        return self.integrator.get_state() | {
+            "x_hat": self.x_hat.copy(), "has_y_last": np.array(started),
+            "y_last": self.y_last.copy() if started else np.zeros(p, dtype=complex)}
 
     def set_state(self, state: dict[str, NDArray]) -> None:
-        self.integrator.wall = np.asarray(state["wall"], dtype=complex)
-        self.x_hat = np.asarray(state["x_hat"], dtype=complex)
+        self.integrator.set_state(state)
+        self.x_hat = np.asarray(state["x_hat"], dtype=complex).copy()
+        self.y_last = (np.asarray(state["y_last"], dtype=complex).copy()
+                       if bool(np.asarray(state["has_y_last"])) else None)
