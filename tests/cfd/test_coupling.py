@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from poiseuille_control.bounds import closed_loop_bound
-from poiseuille_control.cfd import kinetic_energy, make_grid
+from poiseuille_control.cfd import kinetic_energy, make_grid, mode_energy, run_simulation
 from poiseuille_control.cfd.coupling import (
     EstimatorFeedback,
     StateFeedback,
@@ -12,7 +12,7 @@ from poiseuille_control.cfd.coupling import (
     initial_fields,
     measured_outputs,
 )
-from poiseuille_control.energy import state_energy
+from poiseuille_control.energy import reference_energy, state_energy
 from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqe, lqr
 
@@ -36,8 +36,8 @@ def test_initial_fields_energy_and_projection_recover_the_state(closed_loop_stat
     projection = StateProjection(m, grid)
     x_int = projection(fields, tuple(scale * x[m.layout.wall]))
     x_paper = m.to_paper @ x_int
-    # at t = 0 (the sharpest near-wall field of the run) the two energies agree to 1 %
-    assert state_energy(m, x_paper) == pytest.approx(1e-6, rel=1e-2)
+    # at t = 0 (the sharpest near-wall field of the run): mesh quadrature error only
+    assert state_energy(m, x_paper) == pytest.approx(1e-6, rel=1e-3)
     assert projection.energy(x_int) == pytest.approx(state_energy(m, x_paper), rel=1e-10)
     np.testing.assert_allclose(x_paper[m.layout.wall], scale * x[m.layout.wall])
 
@@ -101,3 +101,38 @@ def test_first_order_hold_is_exact_for_a_linear_measurement():
     exact = solve_ivp(rhs, (0, dt), x0, rtol=1e-12, atol=1e-14).y[:, -1]
     Phi, Gu, G0, G1 = first_order_hold(F, B, L, dt)
     np.testing.assert_allclose(Phi @ x0 + Gu @ u + G0 @ y0 + G1 @ y1, exact, rtol=1e-9)
+
+
+@pytest.mark.parametrize("system", ["lqr", "lqg"])
+def test_state_energy_is_the_mesh_mode_energy_with_moving_walls(system, tmp_path):
+    """Linear regime, walls moving from t = 0 (LQR X_worst): the projected states carry the
+    mesh's beta-mode energy at every sample (issue 11 item 6: the ratio was 110 at t = 0)."""
+    m = paper_model(30)
+    reg = lqr(m, 128.0)
+    x0 = closed_loop_bound(m, reg.K_complex).x_worst
+    grid = make_grid(64, 16, m.params.beta, stretching=2.0)
+    fields, scale = initial_fields(m, x0, grid, reference_energy(m, x0))
+    wall0 = scale * x0[m.layout.wall]
+    assert np.abs(wall0).max() > 0.01 * np.abs(fields.v).max()  # transpiration matters
+    if system == "lqr":
+        controller = StateFeedback(m, grid, reg.K_complex, 0.05, wall0)
+    else:
+        controller = EstimatorFeedback(m, grid, lqe(m, 2**-6, "tuned-outer").L_complex, 0.05,
+                                       wall0, reg.K_complex)
+    result = run_simulation(fields, grid, m.params.reynolds, 0.05, 60.0,
+                            str(tmp_path / "run.h5"), controller=controller,
+                            checkpoint_every=None)
+    h = result.history
+    assert h["E_mesh"].max() > 100 * h["E_mesh"][0]  # lift-up: fields change a lot
+    np.testing.assert_allclose(h["E_states"], h["E_mode"], rtol=1e-3)
+
+
+def test_projection_is_well_posed_with_more_model_functions_than_cells(closed_loop_state):
+    """N = 24 > ny = 16: a fit of every model function is underdetermined (its minimum-norm
+    solution had 40 times the mesh energy); the truncated fit keeps the quadrature error."""
+    m, _, x = closed_loop_state
+    grid = make_grid(16, 8, m.params.beta, stretching=2.0)
+    fields, scale = initial_fields(m, x, grid, 1e-6)
+    projection = StateProjection(m, grid)
+    x_int = projection(fields, tuple(scale * x[m.layout.wall]))
+    assert projection.energy(x_int) == pytest.approx(mode_energy(fields, grid), rel=2e-2)

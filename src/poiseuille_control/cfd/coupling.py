@@ -45,37 +45,51 @@ def initial_fields(
 
 
 class StateProjection:
-    """Least-squares fit of the mesh's beta component onto the model's internal states.
+    """Discrete L2 projection of the mesh's beta component onto the model's states.
 
-    v~ at the y-faces and eta~ = i beta u~ at the cell centres are fitted, weighted by the
-    cell sizes (a discrete L2 projection), with the wall-velocity states fixed to the
-    transpiration actually applied.
+    The model's v basis is interior functions (zero value and slope at the walls) plus the two
+    wall-velocity lifting functions (eq. 5A); the lifting is exact, with its amplitudes the
+    transpiration applied (the wall states), and the interior functions are fitted to what
+    remains.  The fit is least squares in the mesh's own energy quadrature (eq. 9: v at the
+    interior y-faces, u and w at the cell centres, cell-width weights), so the mesh beta-mode
+    energy E_mode splits into the energy of the fit plus that of the residual.
+
+    Only the lowest ``n_fit`` functions of each block are fitted (default ``ny // 2``): a
+    polynomial of degree n oscillates on a scale ~pi/n, which the mesh samples reliably only
+    for n well below ny.  The full set (N ~ 100 on 96 cells) is underdetermined, and its
+    minimum-norm fit carried spurious high-degree energy: E_states / E_mode was 110 at t = 0
+    for the LQR X_worst at the production grid.
     """
 
-    def __init__(self, model: PlantModel, grid: Grid):
+    def __init__(self, model: PlantModel, grid: Grid, n_fit: int | None = None):
         check_streamwise_constant(model)
         self.model, self.grid = model, grid
         layout = model.layout
+        n_fit = grid.ny // 2 if n_fit is None else int(n_fit)
+        if n_fit < 1:
+            raise ValueError(f"n_fit must be >= 1, got {n_fit}")
+        velocity = np.arange(layout.velocity.start, layout.velocity.stop)[:n_fit]
+        vorticity = np.arange(layout.vorticity.start, layout.vorticity.stop)[:n_fit]
+        self._fitted = np.concatenate([velocity, vorticity])
         basis = model.to_paper  # columns: internal basis functions as paper states
-        v_rows = model.profiles(basis, grid.y_faces)["v"]
-        eta_rows = model.profiles(basis, grid.y_centres)["eta"]
-        w_faces = np.sqrt(np.gradient(grid.y_faces))[:, None]
-        w_centres = np.sqrt(grid.dy)[:, None]
-        self._weights = (w_faces, w_centres)
-        rows = np.vstack([w_faces * v_rows, w_centres * eta_rows])
+        faces = model.profiles(basis, grid.y_faces[1:-1])
+        centres = model.profiles(basis, grid.y_centres)
+        w_faces, w_centres = np.sqrt(grid.hc)[:, None], np.sqrt(grid.dy)[:, None]
+        self._weights = (w_faces[:, 0], w_centres[:, 0])
+        rows = np.vstack([w_faces * faces["v"], w_centres * centres["u"],
+                          w_centres * centres["w"]])
         self._wall_columns = rows[:, layout.wall]
-        self._pinv = np.linalg.pinv(rows[:, layout.interior])
+        self._pinv = np.linalg.pinv(rows[:, self._fitted])
         self.factor = energy_factor(model, "internal")
 
     def __call__(self, fields: Fields, wall: tuple[complex, complex]) -> NDArray:
         """Internal-basis state of ``fields`` given the applied wall velocities."""
         p = fourier_profiles(fields, self.grid)
         w_faces, w_centres = self._weights
-        data = np.concatenate([w_faces[:, 0] * p["v"],
-                               w_centres[:, 0] * 1j * self.grid.beta * p["u"]])
+        data = np.concatenate([w_faces * p["v"][1:-1], w_centres * p["u"], w_centres * p["w"]])
         wall = np.asarray(wall, dtype=complex)
         x = np.zeros(self.model.layout.size, dtype=complex)
-        x[self.model.layout.interior] = self._pinv @ (data - self._wall_columns @ wall)
+        x[self._fitted] = self._pinv @ (data - self._wall_columns @ wall)
         x[self.model.layout.wall] = wall
         return x
 
