@@ -14,9 +14,8 @@ from poiseuille_control.bounds import closed_loop_bound
 from poiseuille_control.cfd import ChannelSolver, make_grid
 from poiseuille_control.cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
 from poiseuille_control.energy import reference_energy
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqe, lqr
-
-from ..conftest import paper_model
 
 T = 8.0
 DTS = (0.1, 0.05, 0.025)
@@ -24,7 +23,8 @@ DTS = (0.1, 0.05, 0.025)
 
 @pytest.fixture(scope="module")
 def setup():
-    m = paper_model(16)
+    # the production estimator reading (config.yaml): both shear stresses
+    m = build_model(FlowParameters(0.0, 2.044, 5000.0, 16), outputs="both", shear_stress=True)
     reg = lqr(m, 128.0)
     cl = closed_loop_bound(m, reg.K_complex)
     est = lqe(m, 2**-6, "tuned-outer")

@@ -75,7 +75,7 @@ def test_fourier_profiles_recover_beta_component():
     assert kinetic_energy(f, g) - mode_energy(f, g) > 1e-3  # energy outside beta
 
 
-def test_wall_shear_second_order():
+def test_wall_shear_third_order_on_a_sampled_field():
     u_t = ONE_M_Y2 * P([1.0 + 1j, 0.7, 0.4j, 0.3])
     w_t = ONE_M_Y2 * P([0.2, -1j, 0.5])
     exact = {"dudy_upper": u_t.deriv()(1.0), "dudy_lower": u_t.deriv()(-1.0),
@@ -86,4 +86,4 @@ def test_wall_shear_second_order():
         s = wall_shear(sample_profiles(g, _call(u_t), lambda y: 0 * y, _call(w_t)), g)
         errs.append(max(abs(s[k] - exact[k]) for k in exact))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-    assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)
+    assert np.all((orders > 2.7) & (orders < 3.6)), (errs, orders)

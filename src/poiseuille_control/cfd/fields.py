@@ -106,27 +106,34 @@ def mode_energy(fields: Fields, grid: Grid) -> float:
     return profile_energy(p["u"], p["v"], p["w"], grid)
 
 
-def _wall_derivative(f0: np.ndarray, f1: np.ndarray, a: float, b: float) -> np.ndarray:
-    """d/dn at the wall of the parabola through (0, 0), (a, f0), (b, f1); n is wall distance."""
-    return (f0 * b**2 - f1 * a**2) / (a * b * (b - a))
+def _wall_derivative_weights(n: np.ndarray) -> np.ndarray:
+    """Weights of d/dn at n = 0 of the cubic through the values at wall distances ``n`` (4)."""
+    V = np.vander(n, 4, increasing=True)  # rows [1, n, n^2, n^3]
+    return np.linalg.solve(V.T, np.eye(4)[1])
 
 
 def wall_shear(fields: Fields, grid: Grid) -> dict[str, complex]:
     """Complex beta-components of du/dy and dw/dy at the walls (the paper's measurements).
 
-    Second-order one-sided: the parabola through the no-slip wall value (0) and the first two
-    cell-centre values, differentiated at the wall. Keys: ``dudy_upper``, ``dudy_lower``,
+    d/dn at the wall of the cubic through the first four cell-centre values, which does not
+    use the wall value u = w = 0.  The finite-volume solution meets no-slip only through its
+    wall flux ``u_0 / (dy_0 / 2)``: near the wall its values are those of a smooth field with
+    an O(dy^2) wall slip (and the pressure projection adds one to w), so a formula that forces
+    the zero wall value errs by O(dy^2) / dy_0 = O(dy).  At the production grid that error was
+    0.5-1 % on du/dy and 5-10 % on dw/dy, enough to move the large-amplitude LQG run by 20 %
+    (issue 11 item 4).  The four-point extrapolation is third order on a smooth sampled field
+    and second order on the solver's fields.  Keys: ``dudy_upper``, ``dudy_lower``,
     ``dwdy_upper``, ``dwdy_lower`` (upper: y=+1, lower: y=-1; d/dy, not d/dn).
     """
     p = fourier_profiles(fields, grid)
     yc = grid.y_centres
-    al, bl = yc[0] + 1.0, yc[1] + 1.0
-    au, bu = 1.0 - yc[-1], 1.0 - yc[-2]
+    lower = _wall_derivative_weights(yc[:4] + 1.0)
+    upper = _wall_derivative_weights(1.0 - yc[::-1][:4])
     out: dict[str, complex] = {}
     for name in ("u", "w"):
         f = p[name]
-        out[f"d{name}dy_lower"] = complex(_wall_derivative(f[0], f[1], al, bl))
-        out[f"d{name}dy_upper"] = complex(-_wall_derivative(f[-1], f[-2], au, bu))
+        out[f"d{name}dy_lower"] = complex(lower @ f[:4])
+        out[f"d{name}dy_upper"] = complex(-(upper @ f[::-1][:4]))
     return out
 
 
