@@ -125,6 +125,7 @@ def test_unstable_run_is_recorded(tmp_path, mode):
     assert data["t"][-1] == pytest.approx(attrs["t_final"])
     last = data["E_mesh"][-1]
     assert not (np.isfinite(last) and last <= limit)
+    assert attrs["onset_signal"] == "energy ceiling" and attrs["onset"] == attrs["t_final"]
     assert not os.path.exists(path + ".checkpoint.h5")
 
 
@@ -143,3 +144,32 @@ def test_coarse_run_to_t100_is_fast(tmp_path, caplog):
     assert data["E_mesh"][-1] > 50 * data["E_mesh"][0]  # lift-up growth by t = 100
     assert final["v"].shape == (25, 16)
     assert any("ETA" in r.getMessage() for r in caplog.records)
+
+
+class GrowingWalls:
+    """Wall velocity doubling every 10 time units from t = 30: a diverging control loop."""
+
+    def __call__(self, t, fields):
+        amp = 1e-9 * np.exp(0.07 * max(t - 30.0, 0.0))
+        return amp, -1j * amp
+
+    def get_state(self):
+        return {}
+
+    def set_state(self, state):
+        pass
+
+
+def test_exponential_growth_below_the_ceiling_is_unstable_with_its_onset(tmp_path):
+    g = make_grid(12, 8, BETA, 1.0)
+    path = str(tmp_path / "growing.h5")
+    res = run_simulation(_vortex(g, 1e-6), g, R, 0.1, 120.0, path, controller=GrowingWalls(),
+                         sample_every=5, checkpoint_every=None)
+    data, _, attrs = _read(path)
+    assert np.nanmax(data["E_mesh"]) < 1e-6  # far below the energy ceiling: ran to t_end
+    assert attrs["status"] == res.status == "unstable" and attrs["t_final"] == pytest.approx(120)
+    assert attrs["onset_signal"] == "wall_velocity"
+    assert attrs["onset"] == res.onset == pytest.approx(30.0, abs=0.6)
+    stable = run_simulation(_vortex(g, 1e-6), g, R, 0.1, 120.0, str(tmp_path / "still.h5"),
+                            sample_every=5, checkpoint_every=None)
+    assert stable.status == "completed" and np.isnan(stable.onset)

@@ -22,6 +22,7 @@ import numpy as np
 from .fields import Fields, fourier_profiles, kinetic_energy, mode_energy
 from .grid import Grid
 from .solver import ChannelSolver
+from .stability import instability_onset
 
 _BASE_KEYS = ("t", "E_mesh", "E_mode", "E_other", "vu", "vl")
 _PARAM_KEYS = ("reynolds", "dt", "ny", "nz", "beta", "stretching")
@@ -54,6 +55,7 @@ class RunResult:
     history: dict[str, np.ndarray]
     output_path: str
     wall_time: float
+    onset: float = math.nan
 
 
 def _atomic_h5(path: str, write: Callable[[h5py.File], None]) -> None:
@@ -136,8 +138,11 @@ def run_simulation(
             (``None`` disables them). An existing checkpoint is resumed from; it is removed once
             the output has been written.
         log_every_seconds: wall-time interval of progress messages.
-        blowup_energy: the run stops with status ``'unstable'`` when the energy exceeds this or
-            is not finite (the laminar base flow itself has E = 0.267).
+        blowup_energy: safety stop: the run ends when the energy exceeds this or is not finite
+            (the laminar base flow itself has E = 0.267).  Whether it stops there or not, a run
+            is ``'unstable'`` from the onset of sustained exponential growth of its energy or
+            wall velocity (:mod:`.stability`); attributes ``onset`` (NaN if stable) and
+            ``onset_signal`` ('E_mesh', 'wall_velocity', 'energy ceiling' or 'none') say when.
         logger: defaults to this module's logger.
     """
     log = logger if logger is not None else logging.getLogger(__name__)
@@ -234,12 +239,17 @@ def run_simulation(
 
     arrays = _history_arrays(history)
     t_final = step * dt
+    onset, onset_signal = _onset(arrays, status, t_final)
+    if onset_signal != "none":
+        status = "unstable"
+        log.warning("unstable from t=%g (%s)", onset, onset_signal)
 
     def write_output(f: h5py.File) -> None:
         for key, value in arrays.items():
             f.create_dataset(key, data=value)
         f.attrs.update(params)
-        f.attrs.update(status=status, t_final=t_final, steps=step)
+        f.attrs.update(status=status, t_final=t_final, steps=step, onset=onset,
+                       onset_signal=onset_signal)
         _write_group(f, "final_fields", {"u": fields.u, "v": fields.v, "w": fields.w})
         _write_group(f, "grid", {"y_faces": grid.y_faces, "y_centres": grid.y_centres,
                                  "z_faces": grid.z_faces, "z_centres": grid.z_centres})
@@ -251,4 +261,14 @@ def run_simulation(
     log.info("%s: t=%g, %d steps in %.1f s -> %s", status, t_final, step - start_step, elapsed,
              output_path)
     return RunResult(status=status, t_final=t_final, steps=step, history=arrays,
-                     output_path=output_path, wall_time=elapsed)
+                     output_path=output_path, wall_time=elapsed, onset=onset)
+
+
+def _onset(history: dict[str, np.ndarray], status: str, t_final: float) -> tuple[float, str]:
+    """(onset, signal) of the physical criterion, else of the energy ceiling, else (NaN, 'none')."""
+    found = instability_onset(history)
+    if found is not None:
+        return found
+    if status == "unstable":
+        return t_final, "energy ceiling"
+    return math.nan, "none"
