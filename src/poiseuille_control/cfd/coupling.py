@@ -157,14 +157,22 @@ class StateFeedback:
         self.K = K_complex @ model.to_paper
         self.integrator = _WallIntegrator(dt, wall0)
         self.last_rate = np.zeros(2, dtype=complex)
+        self._seen: tuple[Fields, NDArray] | None = None  # the sample just recorded
+
+    def _state(self, fields: Fields) -> NDArray:
+        if self._seen is not None and self._seen[0] is fields:
+            return self._seen[1]
+        return self.projection(fields, tuple(self.integrator.wall))
 
     def __call__(self, t: float, fields: Fields) -> tuple[complex, complex]:
-        x = self.projection(fields, tuple(self.integrator.wall))
+        x = self._state(fields)
+        self._seen = None
         self.last_rate = -self.K @ x
         return self.integrator.advance(self.last_rate)
 
     def record(self, t: float, fields: Fields) -> dict[str, float | complex]:
-        x = self.projection(fields, tuple(self.integrator.wall))
+        x = self._state(fields)
+        self._seen = (fields, x)
         return {"E_states": self.projection.energy(x), "control_upper": complex(self.last_rate[0])}
 
     def get_state(self) -> dict[str, NDArray]:
@@ -173,6 +181,7 @@ class StateFeedback:
     def set_state(self, state: dict[str, NDArray]) -> None:
         self.integrator.set_state(state)
         self.last_rate = np.asarray(state["last_rate"], dtype=complex)
+        self._seen = None
 
 
 def first_order_hold(F: NDArray, B: NDArray, L: NDArray, dt: float
@@ -220,24 +229,29 @@ class EstimatorFeedback:
         self.integrator = _WallIntegrator(dt, wall0)
         self.x_hat = np.zeros(A.shape[0], dtype=complex)
         self.y_last: NDArray | None = None  # the measurement x_hat has seen last
+        self._seen: tuple[Fields, NDArray, NDArray] | None = None  # the sample just recorded
 
-    def _estimate(self, y: NDArray) -> NDArray:
-        """The estimate at the time of the measurement ``y`` (the next sample)."""
+    def _estimate(self, fields: Fields) -> tuple[NDArray, NDArray]:
+        """(measurement, estimate) at the time of ``fields``, the sample after ``x_hat``'s."""
+        if self._seen is not None and self._seen[0] is fields:
+            return self._seen[1], self._seen[2]
+        y = measured_outputs(self.model, fields, self.grid)
         if self.y_last is None:
-            return self.x_hat
-        return (self._Phi @ self.x_hat + self._Gamma_u @ self.integrator.held
-                + self._Gamma_0 @ self.y_last + self._Gamma_1 @ y)
+            return y, self.x_hat
+        return y, (self._Phi @ self.x_hat + self._Gamma_u @ self.integrator.held
+                   + self._Gamma_0 @ self.y_last + self._Gamma_1 @ y)
 
     def __call__(self, t: float, fields: Fields) -> tuple[complex, complex]:
-        y = measured_outputs(self.model, fields, self.grid)
-        self.x_hat, self.y_last = self._estimate(y), y
+        self.y_last, self.x_hat = self._estimate(fields)
+        self._seen = None
         if self.K is None:
             return complex(self.integrator.wall[0]), complex(self.integrator.wall[1])
         return self.integrator.advance(-self.K @ self.x_hat)
 
     def record(self, t: float, fields: Fields) -> dict[str, float]:
         x = self.projection(fields, tuple(self.integrator.wall))
-        x_hat = self._estimate(measured_outputs(self.model, fields, self.grid))
+        y, x_hat = self._estimate(fields)
+        self._seen = (fields, y, x_hat)
         return {"E_states": self.projection.energy(x), "E_est": self.projection.energy(x_hat)}
 
     def get_state(self) -> dict[str, NDArray]:
@@ -252,3 +266,4 @@ class EstimatorFeedback:
         self.x_hat = np.asarray(state["x_hat"], dtype=complex).copy()
         self.y_last = (np.asarray(state["y_last"], dtype=complex).copy()
                        if bool(np.asarray(state["has_y_last"])) else None)
+        self._seen = None

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -112,6 +113,13 @@ def _wall_derivative_weights(n: np.ndarray) -> np.ndarray:
     return np.linalg.solve(V.T, np.eye(4)[1])
 
 
+@cache
+def _shear_weights(grid: Grid) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) wall-derivative weights of the first four cell centres, d/dn."""
+    yc = grid.y_centres
+    return _wall_derivative_weights(yc[:4] + 1.0), _wall_derivative_weights(1.0 - yc[::-1][:4])
+
+
 def wall_shear(fields: Fields, grid: Grid) -> dict[str, complex]:
     """Complex beta-components of du/dy and dw/dy at the walls (the paper's measurements).
 
@@ -126,9 +134,7 @@ def wall_shear(fields: Fields, grid: Grid) -> dict[str, complex]:
     ``dwdy_upper``, ``dwdy_lower`` (upper: y=+1, lower: y=-1; d/dy, not d/dn).
     """
     p = fourier_profiles(fields, grid)
-    yc = grid.y_centres
-    lower = _wall_derivative_weights(yc[:4] + 1.0)
-    upper = _wall_derivative_weights(1.0 - yc[::-1][:4])
+    lower, upper = _shear_weights(grid)
     out: dict[str, complex] = {}
     for name in ("u", "w"):
         f = p[name]
