@@ -42,7 +42,7 @@ modes:
 cfd:                         # non-linear finite-volume runs (section 6.7, Table 3)
   grid: {ny: 96, nz: 32, stretching: 2.0}
   dt: 0.5                    # second order in time: every Table 3 peak within 1.6e-4 of dt = 0.05
-  t_end: 2000.0              # beyond the paper's figures (t <= 1000): see README, LQG 10^4 E_0
+  t_end: 1000.0              # the paper's figures; LQG 10^4 E_0 is flagged unstable from t = 693 (onset)
   table_window: 600.0        # Table 3: max over t < 600
   sample_every: 1            # history every 0.5 time units
   checkpoint_every: 200
