@@ -27,7 +27,8 @@ def main() -> None:
     parser.add_argument("--ny", type=int, default=96)
     parser.add_argument("--nz", type=int, default=32)
     parser.add_argument("--stretching", type=float, default=2.0)
-    parser.add_argument("--dt", type=float, default=0.05)
+    parser.add_argument("--dt", type=float, default=0.5)  # config.yaml cfd.dt
+    parser.add_argument("--sample-every", type=int, default=1)
     parser.add_argument("--t-end", type=float, default=1000.0)
     parser.add_argument("--reynolds", type=float, default=5000.0)
     parser.add_argument("--beta", type=float, default=2.044)
@@ -47,7 +48,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         result = run_simulation(initial, grid, args.reynolds, args.dt, args.t_end,
-                                os.path.join(tmp, "bench.h5"), sample_every=10,
+                                os.path.join(tmp, "bench.h5"), sample_every=args.sample_every,
                                 checkpoint_every=5000)
         wall = time.perf_counter() - start
     h = result.history

@@ -94,7 +94,9 @@ class StateProjection:
         return x
 
     def energy(self, x_internal: NDArray) -> float:
-        return float(np.sum(np.abs(self.factor @ x_internal) ** 2))
+        """E = |S x|^2 (eq. 19); S is real, so one real product for both parts of x."""
+        x = np.asarray(x_internal, dtype=complex)
+        return float(np.sum((self.factor @ np.stack([x.real, x.imag], axis=1)) ** 2))
 
 
 def measured_outputs(model: PlantModel, fields: Fields, grid: Grid) -> NDArray:
