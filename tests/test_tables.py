@@ -28,11 +28,19 @@ def test_rows_follow_the_published_keys(published):
 
 def test_csv_and_markdown(tmp_path):
     rows = comparison_rows({"a": {"b": 2.0}}, {"a.b": 2.5})
-    assert to_csv(rows) == "quantity,paper,reproduced,rel_error\na.b,2,2.5,0.25\n"
+    assert to_csv(rows) == "quantity,paper,reproduced,rel_error,reading\na.b,2,2.5,0.25,\n"
     assert "| `a.b` | 2 | 2.5 | +25.000 % |" in to_markdown(rows, "T")
     write_table(rows, tmp_path / "t.csv", tmp_path / "t.md", "T")
     assert (tmp_path / "t.csv").read_text().startswith("quantity,paper")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.md"]
+
+
+def test_every_estimator_entry_says_it_rests_on_a_matched_reading(published):
+    rows = comparison_rows(published["table2"], {})
+    readings = {row["quantity"]: row["reading"] for row in rows}
+    for quantity in ("ol_lqe_theta_est", "lqg_theta", "lqg_lqe_theta_est"):
+        assert "matched" in readings[quantity]
+    assert "matched" not in readings["ol_theta"]
 
 
 def test_run_names():

@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .artefacts import write_text
+from .atomic import write_text
 
 START = "<!-- tables:start"  # the marker line may go on with a comment; it is kept as it is
 END = "<!-- tables:end -->"

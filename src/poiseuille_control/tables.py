@@ -19,7 +19,39 @@ from .atomic import write_text
 from .energy import base_flow_energy
 from .linsim import peak, peak_index
 
-COLUMNS = ("quantity", "paper", "reproduced", "rel_error")
+COLUMNS = ("quantity", "paper", "reproduced", "rel_error", "reading")
+
+_MATCHED = ("chosen by matching the published numbers; the literal readings are in "
+            "table2_readings")
+# What each reproduced value rests on (issue 10): the convention or reading, keyed by the
+# quantity or a prefix of it.  '(matched)' marks a reading picked because it fits best.
+READINGS: dict[str, str] = {
+    "eigensystem": "eq. 26 + golden-section search on the Galerkin model (issue 8)",
+    "linear_simulation": "exact propagation, the sample nearest the peak (linsim.dt)",
+    "ol_theta": "exact propagation from the open-loop X_worst",
+    "lqr_theta": "exact propagation from the LQR X_worst",
+    "ol_lqe_theta_est": "theta_Est = max E_est; measured: both wall shears as stresses "
+                        f"(1/R) d/dy; W = eq. 16 as an outer product (matched: {_MATCHED})",
+    "lqg_theta": f"LQG started from the LQR X_worst; estimator as above (matched: {_MATCHED})",
+    "lqg_lqe_theta_est": f"theta_Est = max E_est in the LQG loop (matched: {_MATCHED})",
+    "OL/LQE": "finite volumes; E integrated on the mesh; E_est of the estimator fed the "
+              "measured wall shear",
+    "LQR": "finite volumes; E integrated on the mesh",
+    "LQG": "finite volumes; E on the mesh; unstable = sustained exponential growth (onset)",
+    "text.E0": "E = (1/8) int |u|^2 dy over the channel (the normalisation that fits theta_LQR)",
+    "text.base_flow_energy_density": "the same normalisation: 4/15 (the paper's 1/15 fits none)",
+    "text.pair_bound": "E_pair,bound as one term of eq. 37, modes by decreasing Re(lambda) "
+                       "(matched)",
+    "text.lqr_fluid_transpired_peak": "peak |int v_u dt| of the linear LQR run",
+    "text.small_perturbation": "E_states / E_mesh - 1 at the LQR peak, small perturbation",
+    "text.large_perturbation": "1 - E_states / E_mesh at the LQR peak, 1e4 E0",
+}
+
+
+def reading_of(quantity: str, readings: Mapping[str, str] = READINGS) -> str:
+    """The reading of the longest key that is a prefix of ``quantity`` ('' if none)."""
+    keys = [k for k in readings if quantity.startswith(k)]
+    return readings[max(keys, key=len)] if keys else ""
 
 
 def flatten(section: Mapping, prefix: str = "") -> dict[str, float]:
@@ -41,7 +73,8 @@ def comparison_rows(published: Mapping, reproduced: Mapping[str, float]) -> list
         value = float(reproduced.get(quantity, math.nan))
         paper = float(paper)
         rel = (value - paper) / paper if paper != 0 and math.isfinite(value) else math.nan
-        rows.append({"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel})
+        rows.append({"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel,
+                     "reading": reading_of(quantity)})
     return rows
 
 
@@ -55,13 +88,14 @@ def to_csv(rows: list[dict]) -> str:
 
 
 def to_markdown(rows: list[dict], title: str) -> str:
-    lines = [f"### {title}", "", "| quantity | paper | reproduced | rel. error |",
-             "|---|---:|---:|---:|"]
+    lines = [f"### {title}", "", "| quantity | paper | reproduced | rel. error | reading |",
+             "|---|---:|---:|---:|---|"]
     for row in rows:
         rel = row["rel_error"]
         rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
         paper = "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}"
-        lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} |")
+        lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} "
+                     f"| {row.get('reading', '')} |")
     return "\n".join(lines) + "\n"
 
 
@@ -204,5 +238,5 @@ def text_rows(published: Mapping, values: Mapping[str, float]) -> list[dict]:
     for key, value in values.items():
         if key.startswith("extra."):
             rows.append({"quantity": key, "paper": math.nan, "reproduced": float(value),
-                         "rel_error": math.nan})
+                         "rel_error": math.nan, "reading": reading_of(key)})
     return rows
