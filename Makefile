@@ -56,7 +56,7 @@ readme: paper
 # snakefmt is not in environment.lock (see workflow/README.md); the lint test checks that
 # `snakemake --lint` reports only the exceptions documented there.
 lint: $(STAMP)
-	$(BIN)/ruff check src tests workflow benchmarks
+	$(BIN)/ruff check src tests workflow benchmarks studies
 	$(THREAD_ENV) $(BIN)/python -m pytest -q tests/test_lint.py
 
 bench: $(STAMP)

@@ -99,3 +99,27 @@ def test_estimator_entries_of_table2(published):
     assert ol["E_est"].max() == pytest.approx(table2["ol_lqe_theta_est"], rel=0.02)
     assert lqg["E"].max() == pytest.approx(table2["lqg_theta"], rel=0.01)
     assert lqg["E_est"].max() == pytest.approx(table2["lqg_lqe_theta_est"], rel=0.05)
+
+
+def test_estimator_started_at_the_truth_stays_there():
+    """x_hat(0) = x(0): without noise the error obeys de/dt = (A - LC) e from e = 0 (eq. 18)."""
+    m = paper_model(16)
+    est = lqe(m, 2**-6, "tuned-outer")
+    x0 = closed_loop_bound(m, lqr(m, 128.0).K_complex).x_worst
+    sim = simulate_estimator(m, est.L_complex, x0, 0.5, 100.0, lqr(m, 128.0).K_complex,
+                             x_hat0=x0)
+    assert sim["E_error"].max() < 1e-20 * sim["E"].max()
+    np.testing.assert_allclose(sim["E_est"], sim["E"], rtol=1e-9)
+
+
+def test_estimator_states_are_paper_states_with_the_returned_energies():
+    m = paper_model(16)
+    est = lqe(m, 2**-6, "tuned-outer")
+    sim = simulate_estimator(m, est.L_complex, open_loop_bound(m).x_worst, 0.5, 50.0,
+                             states=True)
+    assert sim["x"].shape == sim["x_hat"].shape == (len(sim["t"]), m.layout.size)
+    np.testing.assert_allclose(state_energy(m, sim["x"].T), sim["E"], rtol=1e-9)
+    np.testing.assert_allclose(state_energy(m, sim["x_hat"].T), sim["E_est"], rtol=1e-9,
+                               atol=1e-12)
+    assert np.all(sim["x"][:, m.layout.wall] == 0)  # open loop: the walls stay shut
+    assert "x" not in simulate_estimator(m, est.L_complex, sim["x"][0], 0.5, 1.0)

@@ -85,3 +85,100 @@ def test_lqr_bound_converged_by_N_30():
     theta = [closed_loop_bound(paper_model(N), lqr(paper_model(N), 128.0).K_complex).theta
              for N in (30, 50)]
     assert theta[0] == pytest.approx(theta[1], rel=1e-4)
+
+
+# ----------------------------------------------------------------------------------------
+# LQE: process noise W (eq. 16) and the design readings of docs/lqe_readings.md
+
+
+def _walls(m):
+    return [0, len(m.collocation_points["v"]) - 1]  # v(+1), v(-1) in X_cp (eq. 14A)
+
+
+@pytest.mark.parametrize("kind", synthesis.PROCESS_NOISE_CHOICES)
+def test_process_noise_is_a_covariance(kind):
+    W = synthesis.process_noise(paper_model(16), kind)
+    np.testing.assert_array_equal(W, W.T)
+    assert np.linalg.eigvalsh(W).min() > -1e-12
+
+
+def test_eq16_vanishes_at_the_walls_so_the_wall_variance_is_all_they_get():
+    """Adding 1e-3 to the wall diagonal of eq. 16 or replacing it gives the same W."""
+    m = paper_model(16)
+    walls = _walls(m)
+    bare = synthesis.process_noise(m, "tuned-outer", wall_variance=0.0)
+    assert np.abs(bare[walls, :]).max() < 1e-30
+    W = synthesis.process_noise(m, "tuned-outer", wall_variance=2e-3)
+    np.testing.assert_allclose(W[walls, walls], 2e-3, rtol=1e-12)
+    np.testing.assert_array_equal(np.delete(W, walls, 0), np.delete(bare, walls, 0))
+
+
+def test_wall_velocities_inside_the_rank_one_vector():
+    """'tuned-outer-walls': the velocity block stays rank one, now with g_wall = sqrt(var)."""
+    m = paper_model(16)
+    n_v = len(m.collocation_points["v"])
+    W = synthesis.process_noise(m, "tuned-outer-walls", wall_variance=1e-3)
+    block = W[:n_v, :n_v]
+    assert np.linalg.matrix_rank(block, tol=1e-12) == 1
+    g = np.sqrt(np.diag(block))
+    np.testing.assert_allclose(g[[0, -1]], np.sqrt(1e-3), rtol=1e-12)
+    assert W[0, n_v // 2] == pytest.approx(g[0] * g[n_v // 2])  # walls covary with interior
+    outer = synthesis.process_noise(m, "tuned-outer")
+    inner = np.delete(np.delete(W, _walls(m), 0), _walls(m), 1)
+    np.testing.assert_allclose(inner, np.delete(np.delete(outer, _walls(m), 0), _walls(m), 1))
+
+
+def test_uniform_walls_replaces_the_wall_variances_only():
+    m = paper_model(16)
+    W = synthesis.process_noise(m, "uniform-walls", wall_variance=1e-3)
+    expected = np.ones(m.layout.size)
+    expected[_walls(m)] = 1e-3
+    np.testing.assert_array_equal(W, np.diag(expected))
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"kind": "white"}, "'white'"),
+    ({"kind": "tuned", "wall_variance": -1.0}, "-1.0"),
+    ({"kind": "tuned", "wall_variance": float("nan")}, "nan"),
+])
+def test_bad_process_noise_is_named(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        synthesis.process_noise(paper_model(12), **kwargs)
+
+
+def test_lqe_gain_does_not_depend_on_the_design_basis():
+    """Eq. 15's X_cp and the paper's states are equivalent coordinates: same L, same poles."""
+    m = paper_model(20, "both")
+    cp = synthesis.lqe(m, 2**-6, "tuned-outer")
+    paper = synthesis.lqe(m, 2**-6, "tuned-outer", basis="paper")
+    np.testing.assert_allclose(paper.L_complex, cp.L_complex, rtol=0,
+                               atol=1e-6 * np.abs(cp.L_complex).max())
+    assert np.all(cp.poles.real < 0)
+
+
+def test_lqe_on_the_control_by_velocity_plant_leaves_the_walls_alone():
+    """plant='velocity': the walls are not estimated (zero rows of L) and the poles are those
+    of the velocity-form error system, all stable, two fewer than the full plant's."""
+    m = paper_model(20, "both")
+    est = synthesis.lqe(m, 2**-6, "tuned-outer", plant="velocity")
+    assert np.all(est.L_complex[m.layout.wall] == 0)
+    assert len(est.poles) == m.layout.interior.stop and np.all(est.poles.real < 0)
+    sl = m.layout.interior
+    A_err = m.A_velocity_internal - (m.from_paper @ est.L_complex)[sl] @ m.C_internal[:, sl]
+    np.testing.assert_allclose(np.sort_complex(est.poles),
+                               np.sort_complex(np.linalg.eigvals(A_err)), rtol=1e-9)
+
+
+def test_lqe_residual_threshold_can_be_lifted_but_not_silently_missed():
+    m = paper_model(16)
+    with pytest.raises(RiccatiAccuracyError, match=r"s = 0.5, N = 16"):
+        synthesis.lqe(m, 0.5, max_residual=0.0)
+    est = synthesis.lqe(m, 0.5, max_residual=float("inf"))
+    assert est.riccati.residual < synthesis.LQE_RESIDUAL_MAX
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"plant": "pressure"}, "'pressure'"), ({"basis": "modal"}, "'modal'")])
+def test_bad_lqe_reading_is_named(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        synthesis.lqe(paper_model(12), 0.5, **kwargs)

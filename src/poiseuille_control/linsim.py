@@ -86,12 +86,16 @@ def simulate_estimator(
     dt: float,
     t_end: float,
     K_complex: NDArray | None = None,
+    x_hat0: NDArray | None = None,
+    states: bool = False,
 ) -> dict:
     """Plant and LQE estimator from zero initial estimates (section 5.1, figures 13-15).
 
     Open loop (K None; the plant's wall velocities stay zero) or LQG (eq. 17, u = -K x_hat).
     Returns the plant energy E, the estimated energy E_est (eq. 28) and the error energy
-    E_error (eq. 29).
+    E_error (eq. 29).  ``x_hat0`` (a paper state) replaces the zero initial estimate;
+    ``states=True`` adds the paper states "x" and "x_hat" (one row per sample) for energies
+    other than the full Q.
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
@@ -99,16 +103,20 @@ def simulate_estimator(
     LC = model.injection_internal(L_complex)
     BK = np.zeros((n, n)) if K_complex is None else model.feedback_internal(K_complex)
     M = np.block([[A, -BK], [LC, A - BK - LC]])  # eq. 17
-    z0 = np.concatenate([model.from_paper @ x0, np.zeros(n)])
-    states = propagate(M, z0, dt, n_steps)
+    z_hat0 = np.zeros(n) if x_hat0 is None else model.from_paper @ x_hat0
+    z0 = np.concatenate([model.from_paper @ x0, z_hat0])
+    trajectory = propagate(M, z0, dt, n_steps)
     S = energy_factor(model, "internal")
-    x, x_hat = states[:, :n], states[:, n:]
-    return {
+    x, x_hat = trajectory[:, :n], trajectory[:, n:]
+    out = {
         "t": times,
         "E": _energy(S, x),
         "E_est": _energy(S, x_hat),
         "E_error": _energy(S, x - x_hat),
     }
+    if states:
+        out["x"], out["x_hat"] = x @ model.to_paper.T, x_hat @ model.to_paper.T
+    return out
 
 
 def peak_index(times: NDArray, values: NDArray, window: float = math.inf) -> int:

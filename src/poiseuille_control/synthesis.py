@@ -169,32 +169,52 @@ def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regula
     return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)
 
 
-PROCESS_NOISE_CHOICES = ("tuned", "tuned-outer", "uniform")
+PROCESS_NOISE_CHOICES = ("tuned", "tuned-outer", "uniform", "tuned-outer-walls", "uniform-walls")
 WALL_VELOCITY_VARIANCE = 1e-3
+LQE_PLANTS = ("rate", "velocity")
+LQE_BASES = ("collocation", "paper")
 
 
-def process_noise(model: PlantModel, kind: str = "tuned") -> NDArray[np.float64]:
+def process_noise(
+    model: PlantModel, kind: str = "tuned", wall_variance: float = WALL_VELOCITY_VARIANCE
+) -> NDArray[np.float64]:
     """W of section 4.2 in the collocation coordinates X_cp of eq. 14A.
 
-    - "uniform": W = I (Bewley & Liu).
-    - "tuned": variances (1 - y_k^2)^2 on the diagonal (the k1 = k2 entries of eq. 16),
-      covariances zero; the wall velocities get variance 1e-3.
-    - "tuned-outer": eq. 16 read literally, [(1 - y_k1^2)(1 - y_k2^2)] per block (rank one),
-      plus 1e-3 on the wall-velocity diagonal.
+    With g_k = 1 - y_k^2 at the X_cp points (zero at the walls, so eq. 16 alone leaves the
+    wall velocities without noise):
+
+    - "uniform": W = I (Bewley & Liu); ``wall_variance`` is not used.
+    - "tuned": variances g_k^2 on the diagonal (the k1 = k2 entries of eq. 16), covariances
+      zero; the wall velocities get variance ``wall_variance`` (the paper's 1e-3).
+    - "tuned-outer": eq. 16 read literally, g_k1 g_k2 per block (rank one), plus
+      ``wall_variance`` on the wall-velocity diagonal.
+    - "tuned-outer-walls": eq. 16 with the wall velocities inside the rank-one velocity
+      vector, g_wall = sqrt(wall_variance): the wall noise covaries with the interior's.
+    - "uniform-walls": W = I with the wall-velocity variances set to ``wall_variance``.
     """
-    points = model.collocation_points
-    if kind == "uniform":
-        return np.eye(model.layout.size)
     if kind not in PROCESS_NOISE_CHOICES:
         raise ValueError(f"process noise must be one of {PROCESS_NOISE_CHOICES}, got {kind!r}")
+    if not (np.isfinite(wall_variance) and wall_variance >= 0):
+        raise ValueError(f"wall velocity variance must be finite and >= 0, got {wall_variance!r}")
+    points = model.collocation_points
     g_v, g_eta = 1.0 - points["v"] ** 2, 1.0 - points["eta"] ** 2
+    n_v = len(g_v)
+    walls = [0, n_v - 1]  # X_cp starts v(y_0 = 1) and ends its velocities with v(y_N = -1)
+    if kind == "uniform":
+        return np.eye(model.layout.size)
+    if kind == "uniform-walls":
+        W = np.eye(model.layout.size)
+        W[walls, walls] = wall_variance
+        return W
     if kind == "tuned":
         W = np.diag(np.concatenate([g_v, g_eta]) ** 2)
+    elif kind == "tuned-outer-walls":
+        g_v = g_v.copy()
+        g_v[walls] = np.sqrt(wall_variance)
+        return sla.block_diag(np.outer(g_v, g_v), np.outer(g_eta, g_eta))
     else:
         W = sla.block_diag(np.outer(g_v, g_v), np.outer(g_eta, g_eta))
-    n_v = len(g_v)
-    W[0, 0] += WALL_VELOCITY_VARIANCE
-    W[n_v - 1, n_v - 1] += WALL_VELOCITY_VARIANCE
+    W[walls, walls] += wall_variance
     return W
 
 
@@ -211,25 +231,54 @@ class Estimator:
 
 def lqe(
     model: PlantModel, s: float, process_noise_kind: str = "tuned",
-    solvers: Sequence[str] = SOLVERS,
+    solvers: Sequence[str] = SOLVERS, *, wall_variance: float = WALL_VELOCITY_VARIANCE,
+    plant: str = "rate", basis: str = "collocation", max_residual: float = LQE_RESIDUAL_MAX,
 ) -> Estimator:
     """Optimal estimator (eq. 12-16) designed in collocation coordinates (eq. 15), V = s I.
 
     The dual Riccati equation A_cp P + P A_cp^H - P C_cp^H V^-1 C_cp P + W = 0 is solved as
     solve_care(A_cp^H, C_cp^H, W, V); L_cp = P C_cp^H V^-1, L = T_cp^-1 L_cp.  The residual
-    must be < 1e-7 (section 6.2).
+    must be < ``max_residual``, the paper's 1e-7 (section 6.2); pass math.inf to accept any.
+
+    Readings the paper leaves open, kept for docs/lqe_readings.md (defaults: the above):
+
+    - ``plant="velocity"``: designed on the control-by-velocity plant (walls held at zero and
+      not estimated; section 5.1's open-loop form): W and X_cp lose the two wall velocities
+      and L's wall rows are zero.
+    - ``basis="paper"``: the same equation solved in the paper's states of eq. 5A, with W
+      carried there as T_cp^-1 W T_cp^-T.  The gain is the same in exact arithmetic; only the
+      conditioning (the residual) differs.
+    - ``wall_variance``: the wall-velocity variance of :func:`process_noise`.
     """
     _positive_weight("measurement noise weight s", s)
-    # collocation coordinates from the internal basis: X_cp = T x_internal
-    T = model.collocation_transform @ model.to_paper
-    T_inv = np.linalg.solve(T, np.eye(len(T)))
-    A_cp = T @ model.A_internal @ T_inv
-    C_cp = model.C_internal @ T_inv
-    W = process_noise(model, process_noise_kind).astype(complex)
-    V = s * np.eye(C_cp.shape[0], dtype=complex)
-    solution = solve_care(A_cp.conj().T, C_cp.conj().T, W, V, solvers, LQE_RESIDUAL_MAX)
-    _require_residual(solution, LQE_RESIDUAL_MAX, f"LQE for s = {s:g}, N = {model.params.N}")
-    L_cp = complex_form(solution.P) @ C_cp.conj().T / s
-    L_complex = model.to_paper @ (T_inv @ L_cp)
-    poles = np.linalg.eigvals(model.estimator_error(L_complex))
+    if plant not in LQE_PLANTS:
+        raise ValueError(f"LQE plant must be one of {LQE_PLANTS}, got {plant!r}")
+    if basis not in LQE_BASES:
+        raise ValueError(f"LQE basis must be one of {LQE_BASES}, got {basis!r}")
+    layout = model.layout
+    n_v = len(model.collocation_points["v"])
+    if plant == "velocity":  # X_cp without v(+1) = v_u and v(-1) = v_l
+        states, keep = layout.interior, np.r_[1 : n_v - 1, n_v : layout.size]
+    else:
+        states, keep = slice(0, layout.size), np.arange(layout.size)
+    # X_cp = T x_internal (restricted to the estimated states) and design coordinates D x_internal
+    T = (model.collocation_transform @ model.to_paper)[keep, states]
+    D = T if basis == "collocation" else model.to_paper[states, states]
+    D_inv = np.linalg.solve(D, np.eye(len(D)))
+    A_d = D @ model.A_internal[states, states] @ D_inv
+    C_d = model.C_internal[:, states] @ D_inv
+    W = process_noise(model, process_noise_kind, wall_variance)[np.ix_(keep, keep)]
+    if basis != "collocation":
+        M = D @ np.linalg.solve(T, np.eye(len(T)))  # X_cp -> design coordinates
+        W = M @ W @ M.T
+        W = 0.5 * (W + W.T)
+    V = s * np.eye(C_d.shape[0], dtype=complex)
+    solution = solve_care(A_d.conj().T, C_d.conj().T, W.astype(complex), V, solvers,
+                          LQE_RESIDUAL_MAX)
+    _require_residual(solution, max_residual, f"LQE for s = {s:g}, N = {model.params.N}")
+    L_internal = np.zeros((layout.size, C_d.shape[0]), dtype=complex)
+    L_internal[states] = D_inv @ (complex_form(solution.P) @ C_d.conj().T / s)
+    L_complex = model.to_paper @ L_internal
+    # the velocity plant's wall rows of A - LC vanish: its poles are the estimated states'
+    poles = np.linalg.eigvals(model.estimator_error(L_complex)[states, states])
     return Estimator(L_complex, solution, s, process_noise_kind, poles)
