@@ -39,9 +39,10 @@ try:
     for output in snakemake.output:
         check_output(output)
 except Exception as err:
-    logging.getLogger("stage").exception("%s failed", snakemake.params.stage)
+    logging.getLogger("stage").exception("stage %s failed", snakemake.params.stage)
     message = str(err) if isinstance(err, UnreadableFile) else f"{type(err).__name__}: {err}"
     message = " ".join(message.split())  # one line, whatever the exception's text
     where = f" (traceback in {log_path})" if log_path else ""
-    print(f"error: rule {snakemake.rule}: {message}{where}", file=terminal)
+    rule = getattr(snakemake, "rule", snakemake.params.stage)
+    print(f"error: rule {rule}: {message}{where}", file=terminal)
     sys.exit(1)
