@@ -90,7 +90,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
         for ext in ("png", "pdf"):
             assert (finished / f"results/figures/fig{n:02d}.{ext}").stat().st_size > 1000
     table1 = (finished / "results/tables/table1.csv").read_text().splitlines()
-    assert table1[0] == "quantity,paper,reproduced,rel_error"
+    assert table1[0] == "quantity,paper,reproduced,rel_error,reading"
     assert len(table1) == 1 + 8
     rows = {line.split(",")[0]: float(line.split(",")[2]) for line in table1[1:]}
     paper = published["table1"]["eigensystem"]["ol"]
