@@ -15,12 +15,14 @@ CORES  ?= all
 # Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
 THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: help install test paper quick lint bench lock clean-results clean-venv
+.PHONY: help install test paper quick studies studies-quick lint bench lock clean-results clean-venv
 
 help:
 	@echo "make test           install .venv (if needed) and run the test suite"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
+	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
+	@echo "make studies-quick  the same at small N on coarse grids (config/quick.yaml)"
 	@echo "make lint           ruff check"
 	@echo "make bench          run benchmarks/run_all.py"
 	@echo "make lock           regenerate environment.lock from requirements.in"
@@ -46,6 +48,15 @@ paper: $(STAMP)
 
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+
+# The studies beyond the paper (config `studies:`), then their report.
+studies: $(STAMP)
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml \
+	  --report results/studies/report.html
+
+studies-quick: $(STAMP)
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/quick.yaml
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow benchmarks

@@ -15,6 +15,7 @@ include: "workflow/rules/linsim.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/cfd.smk"
+include: "workflow/rules/studies.smk"  # `make studies`; not part of `all`
 
 
 rule all:

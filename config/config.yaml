@@ -58,3 +58,24 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
       - {ny: 48, nz: 16, stretching: 2.0}
       - {ny: 64, nz: 24, stretching: 2.0}
       - {ny: 128, nz: 48, stretching: 2.0}
+
+studies:                     # beyond the paper: `make studies` (not part of `make paper`)
+  tolerance: 1.0e-4          # N = smallest candidate whose theta agrees with the next one's
+  N_candidates: [24, 32, 40, 48, 64, 80, 100, 128]
+  maps:                      # growth map (theta_OL) and control map (theta_LQR), one grid
+    reynolds: 5000.0
+    alpha: {start: 0.0, stop: 2.0, num: 32}
+    beta: {start: 0.0, stop: 4.0, num: 32}
+    r: 128.0                 # LQR weight, one design per (alpha, beta)
+  scaling:                   # worst (alpha, beta) against R: grid maximum, then L-BFGS-B
+    reynolds: [500, 625, 775, 965, 1200, 1500, 1850, 2300, 2900, 3600, 4500, 5500]
+    lqr_supercritical: [6000, 8000, 10000, 15000, 20000]   # LQR only (open loop unstable)
+    alpha: {start: 0.0, stop: 2.0, num: 9}
+    beta: {start: 0.0, stop: 4.0, num: 9}
+    r: 128.0
+  robustness:                # the paper's LQR and LQG (case, lqr.r, lqe.*) at other R
+    design_reynolds: 5000.0
+    reynolds: {start: 1000.0, stop: 10000.0, num: 19}
+    sensors: plant           # plant: the plant's own wall shear stress; design: design's C
+    dt: 0.5                  # sampling of the LQG zero-estimate worst case
+    t_end: 1000.0

@@ -56,3 +56,24 @@ cfd:
     t_end: 300.0
     grids:
       - {ny: 16, nz: 8, stretching: 2.0}
+
+studies:
+  tolerance: 1.0e-2            # coarse: the LQR theta converges slowly in N at R = 2000
+  N_candidates: [16, 20, 24, 32]
+  maps:
+    reynolds: 2000.0
+    alpha: {start: 0.0, stop: 2.0, num: 3}
+    beta: {start: 0.0, stop: 4.0, num: 3}
+    r: 128.0
+  scaling:
+    reynolds: [500, 1000, 2000]
+    lqr_supercritical: [8000]
+    alpha: {start: 0.0, stop: 2.0, num: 2}
+    beta: {start: 0.0, stop: 4.0, num: 3}
+    r: 128.0
+  robustness:
+    design_reynolds: 5000.0
+    reynolds: {start: 2000.0, stop: 8000.0, num: 3}
+    sensors: plant
+    dt: 1.0
+    t_end: 600.0

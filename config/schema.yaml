@@ -18,6 +18,18 @@ definitions:
     type: array
     items: {type: integer, minimum: 1}
     uniqueItems: true
+  axis:
+    type: object
+    additionalProperties: false
+    required: [start, stop, num]
+    properties:
+      start: {type: number, minimum: 0}
+      stop: {type: number, minimum: 0}
+      num: {type: integer, minimum: 1}
+  reynolds_list:
+    type: array
+    items: {$ref: "#/definitions/positive"}
+    uniqueItems: true
   grid:
     type: object
     additionalProperties: false
@@ -26,7 +38,8 @@ definitions:
       ny: {type: integer, minimum: 8}
       nz: {type: integer, minimum: 4}
       stretching: {type: number, minimum: 0}
-required: [case, outputs, shear_stress, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd]
+required: [case, outputs, shear_stress, threads, published, N, energy, lqr, lqe, lqg, linsim, modes, cfd,
+           studies]
 properties:
   case:
     type: object
@@ -134,3 +147,48 @@ properties:
           grids:
             type: array
             items: {$ref: "#/definitions/grid"}
+  studies:
+    type: object
+    additionalProperties: false
+    required: [tolerance, N_candidates, maps, scaling, robustness]
+    properties:
+      tolerance: {$ref: "#/definitions/positive"}
+      N_candidates:
+        allOf:
+          - {$ref: "#/definitions/N_list"}
+          - {minItems: 2}
+      maps:
+        type: object
+        additionalProperties: false
+        required: [reynolds, alpha, beta, r]
+        properties:
+          reynolds: {$ref: "#/definitions/positive"}
+          alpha: {$ref: "#/definitions/axis"}
+          beta: {$ref: "#/definitions/axis"}
+          r: {$ref: "#/definitions/positive"}
+      scaling:
+        type: object
+        additionalProperties: false
+        required: [reynolds, lqr_supercritical, alpha, beta, r]
+        properties:
+          reynolds:
+            allOf:
+              - {$ref: "#/definitions/reynolds_list"}
+              - {minItems: 2}
+          lqr_supercritical: {$ref: "#/definitions/reynolds_list"}
+          alpha: {$ref: "#/definitions/axis"}
+          beta: {$ref: "#/definitions/axis"}
+          r: {$ref: "#/definitions/positive"}
+      robustness:
+        type: object
+        additionalProperties: false
+        required: [design_reynolds, reynolds, sensors, dt, t_end]
+        properties:
+          design_reynolds: {$ref: "#/definitions/positive"}
+          reynolds:
+            allOf:
+              - {$ref: "#/definitions/axis"}
+              - {properties: {start: {exclusiveMinimum: 0}}}
+          sensors: {enum: [plant, design]}
+          dt: {$ref: "#/definitions/positive"}
+          t_end: {$ref: "#/definitions/positive"}

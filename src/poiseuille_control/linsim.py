@@ -50,6 +50,11 @@ def simulate_open_loop(model: PlantModel, x0: NDArray, dt: float, t_end: float) 
     return {"t": times, "E": _energy(S, states)}
 
 
+def state_feedback_matrix(model: PlantModel, K_complex: NDArray) -> NDArray:
+    """A - B K (eq. 8) in the internal basis; ``K_complex`` acts on the complex paper states."""
+    return model.A_internal - model.B_internal @ (K_complex @ model.to_paper)
+
+
 def simulate_state_feedback(
     model: PlantModel, K_complex: NDArray, x0: NDArray, dt: float, t_end: float
 ) -> dict:
@@ -65,7 +70,7 @@ def simulate_state_feedback(
     wall = model.layout.wall
     # augment with the integrals of the wall velocities: d/dt q = [v_u, v_l]
     M = np.zeros((n + 2, n + 2), dtype=complex)
-    M[:n, :n] = model.A_internal - model.B_internal @ K_int
+    M[:n, :n] = state_feedback_matrix(model, K_complex)
     M[n:, :n][:, wall] = np.eye(2)
     z0 = np.concatenate([model.from_paper @ x0, [0.0, 0.0]])
     states = propagate(M, z0, dt, n_steps)
@@ -77,6 +82,36 @@ def simulate_state_feedback(
         "wall_velocity": x[:, wall],
         "transpired": states[:, n:],
     }
+
+
+def estimator_loop_matrix(
+    model: PlantModel,
+    L_complex: NDArray,
+    K_complex: NDArray | None = None,
+    plant: PlantModel | None = None,
+) -> NDArray:
+    """System matrix of [x; x_hat] for the plant with an LQE (eq. 12) or LQG (eq. 17) loop.
+
+    The estimator runs on ``model`` (the design); the plant is ``plant`` (default: the same
+    model), measured through its own C:
+
+        dx/dt     = A_p x - B_p K x_hat
+        dx_hat/dt = L C_p x + (A - B K - L C) x_hat
+
+    K None: open loop (the plant's wall velocities stay zero).  Internal basis; the paper
+    states of ``plant`` and ``model`` must mean the same (same N).
+    """
+    plant = model if plant is None else plant
+    if plant.params.N != model.params.N:
+        raise ValueError(f"plant N = {plant.params.N} differs from design N = {model.params.N}")
+    n = model.layout.size
+    L_int = model.from_paper @ L_complex
+    K_int = np.zeros((2, n)) if K_complex is None else K_complex @ model.to_paper
+    return np.block([
+        [plant.A_internal, -plant.B_internal @ K_int],
+        [L_int @ plant.C_internal,
+         model.A_internal - model.B_internal @ K_int - L_int @ model.C_internal],
+    ])
 
 
 def simulate_estimator(
@@ -95,11 +130,7 @@ def simulate_estimator(
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
-    A, B = model.A_internal, model.B_internal
-    L_int = model.from_paper @ L_complex
-    LC = L_int @ model.C_internal
-    BK = np.zeros((n, n)) if K_complex is None else B @ (K_complex @ model.to_paper)
-    M = np.block([[A, -BK], [LC, A - BK - LC]])
+    M = estimator_loop_matrix(model, L_complex, K_complex)
     z0 = np.concatenate([model.from_paper @ x0, np.zeros(n)])
     states = propagate(M, z0, dt, n_steps)
     S = energy_factor(model, "internal")

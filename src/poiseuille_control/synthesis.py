@@ -4,6 +4,9 @@ Each algebraic Riccati equation is solved by several solvers (SciPy's Schur meth
 the complex system; SLICOT's sb02od through slycot on its real-split form, since slycot
 drops imaginary parts) and the solution with the smallest relative residual
 ||ric(P)||_F / ||P||_F is kept, as Matlab's care/aresolv were compared in section 6.1.
+Where many designs are needed (the studies over alpha, beta, R), ``fallback=True`` takes the
+first solver that meets the threshold and runs the next only when it does not: the same
+check, half the work.
 A solution that misses the paper's accuracy threshold (1e-9 for LQR, 1e-7 for LQE) raises
 :class:`RiccatiAccuracyError`.
 """
@@ -70,13 +73,16 @@ _SOLVER_FUNCTIONS: dict[str, Callable] = {"scipy": _scipy_care, "slycot": _slyco
 
 
 def solve_care(
-    A: NDArray, B: NDArray, Q: NDArray, R: NDArray, solvers: Sequence[str] = SOLVERS
+    A: NDArray, B: NDArray, Q: NDArray, R: NDArray, solvers: Sequence[str] = SOLVERS,
+    accept_below: float | None = None,
 ) -> RiccatiSolution:
     """Solve A^T P + P A - P B R^-1 B^T P + Q = 0 (eq. 7) with every solver; keep the best.
 
     A complex (A, B, Q, R) is read as the complex-linear system whose real-split form is
     meant; P is always returned for the real-split system, and the residual is evaluated
-    there.  A solver that fails is recorded with an infinite residual.
+    there.  A solver that fails is recorded with an infinite residual.  With
+    ``accept_below``, the first solution whose residual is below it is returned without
+    trying the remaining solvers.
     """
     matrices = [np.asarray(M) for M in (A, B, Q, R)]
     if any(np.iscomplexobj(M) for M in matrices):
@@ -101,6 +107,8 @@ def solve_care(
         residuals[name] = res
         if np.isfinite(res) and (best is None or res < best[0]):
             best = (res, name, P)
+        if accept_below is not None and res < accept_below:
+            break
     if best is None:
         raise RiccatiAccuracyError(f"every Riccati solver failed: {errors}")
     return RiccatiSolution(P=best[2], residual=best[0], solver=best[1], residuals=residuals)
@@ -143,19 +151,23 @@ class Regulator:
         return complex_form(self.K)
 
 
-def lqr(model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS) -> Regulator:
+def lqr(
+    model: PlantModel, r: float, solvers: Sequence[str] = SOLVERS, fallback: bool = False
+) -> Regulator:
     """K = R^-1 B^T P with Q the energy matrix and R = r^2 I (section 4.1, eq. 6-7).
 
     Solved in the model's internal well-conditioned basis (the same equation in equivalent
     coordinates), then transformed exactly to the paper's real-split states.  The residual
     kept is that of the solved equation, which must be < 1e-9; the residual re-evaluated
     in the badly scaled paper basis (limited by round-off in forming it, ~1e-9 at N = 100)
-    is recorded alongside as ``paper_basis_residual``.
+    is recorded alongside as ``paper_basis_residual``.  ``fallback=True`` stops at the first
+    solver that meets the threshold (the others are fallbacks).
     """
     _positive_weight("control weight r", r)
     Q = energy_matrix(model, "internal").astype(complex)
     R = (r**2 * np.eye(2)).astype(complex)
-    solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers)
+    solution = solve_care(model.A_internal, model.B_internal, Q, R, solvers,
+                          accept_below=LQR_RESIDUAL_MAX if fallback else None)
     _require_residual(solution, LQR_RESIDUAL_MAX, f"LQR for r = {r:g}, N = {model.params.N}")
     P = _to_paper_basis(model, solution.P)
     A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)

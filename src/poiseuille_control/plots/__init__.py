@@ -30,6 +30,10 @@ _LOCATIONS = {
     "fig18": ("cfd", "figure18"),
     "fig19": ("cfd", "figure19"),
     "fig_lqe_sweep": ("bounds", "figure_lqe_sweep"),
+    "study_growth_map": ("studies", "growth_map_figure"),
+    "study_control_map": ("studies", "control_map_figure"),
+    "study_scaling": ("studies", "scaling_figure"),
+    "study_robustness": ("studies", "robustness_figure"),
 }
 
 

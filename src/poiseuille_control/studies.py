@@ -1,0 +1,613 @@
+"""Studies beyond the paper's one case: transient growth and LQR control over (alpha, beta, R).
+
+The paper (section 6) studies alpha = 0, beta = 2.044, R = 5000.  These functions evaluate the
+same quantities over wavenumber grids and Reynolds numbers, as in the growth maps of Butler &
+Farrell (1992) and Reddy & Henningson (1993):
+
+- growth and control maps: theta (eq. 21) and t_max of the open loop (section 5.1) and of the
+  LQR loop A - BK (eq. 8, each point with its own design, eq. 6-7) at each (alpha, beta);
+  linearly unstable points are kept, with their growth rate max Re(lambda), not dropped;
+- the worst wavenumber pair: the grid maximum refined with scipy.optimize;
+- Reynolds scaling of that optimum (theta ~ R^2, t_max ~ R for the open loop);
+- off-design robustness: the paper's LQR and LQG (section 4.3), designed at one R, closing
+  the loop around plants at other R.
+
+Every function takes and returns plain numbers and arrays; the workflow stages
+(:mod:`poiseuille_control.study_stages`) do the reading and writing.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import re
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+from scipy.optimize import brentq, minimize, minimize_scalar
+
+from .bounds import UnstableSystemError, closed_loop_bound, open_loop_bound
+from .energy import energy_factor
+from .linsim import estimator_loop_matrix, peak, propagate, state_feedback_matrix
+from .model import FlowParameters, PlantModel, build_model
+from .synthesis import RiccatiAccuracyError, lqe, lqr
+
+SYSTEMS = ("ol", "lqr")
+# Point status codes (stored in artefacts; names in CSVs).
+OK, UNSTABLE, EXCLUDED, FAILED = 0, 1, 2, 3
+STATUS_NAMES = ("ok", "unstable", "excluded", "synthesis-failed")
+LABEL_DIGITS = 10
+
+log = logging.getLogger(__name__)
+
+
+# --- grids and their labels (chunk artefacts are keyed by these) ------------------------
+
+def axis(start: float, stop: float, num: int) -> NDArray[np.float64]:
+    """num equally spaced values from start to stop, rounded to LABEL_DIGITS significant
+    digits so that a value means the same chunk whichever grid it came from."""
+    if num < 1 or (num > 1 and not stop > start):
+        raise ValueError(f"need num >= 1 and stop > start, got {start}, {stop}, {num}")
+    values = np.linspace(start, stop, int(num))
+    return np.array([float(number_label(v)) for v in values])
+
+
+def number_label(x: float) -> str:
+    """Shortest text for ``x`` to LABEL_DIGITS significant digits ('0.25', '5000', '1e-05')."""
+    return f"{float(x):.{LABEL_DIGITS}g}"
+
+
+def axis_label(start: float, stop: float, num: int) -> str:
+    """'0-4x32' for 32 points from 0 to 4."""
+    return f"{number_label(start)}-{number_label(stop)}x{int(num)}"
+
+
+_NUMBER = r"-?\d+(?:\.\d*)?(?:e[+-]?\d+)?"
+_AXIS_LABEL = re.compile(rf"^({_NUMBER})-({_NUMBER})x(\d+)$")
+
+
+def parse_axis_label(label: str) -> NDArray[np.float64]:
+    """The values of an :func:`axis_label`."""
+    match = _AXIS_LABEL.match(label)
+    if match is None:
+        raise ValueError(f"bad axis label {label!r} (want START-STOPxNUM, e.g. 0-4x32)")
+    return axis(float(match[1]), float(match[2]), int(match[3]))
+
+
+# --- progress -------------------------------------------------------------------------
+
+class Progress:
+    """Logs points done, points per second and the ETA, at most every ``every`` seconds."""
+
+    def __init__(self, total: int, label: str, logger: logging.Logger | None = None,
+                 every: float = 5.0) -> None:
+        self.total, self.label, self.every = total, label, every
+        self.logger = logger or log
+        self.done = 0
+        self.start = self.last = time.perf_counter()
+
+    def step(self, n: int = 1) -> None:
+        self.done += n
+        now = time.perf_counter()
+        if now - self.last >= self.every or self.done >= self.total:
+            self.last = now
+            rate = self.done / max(now - self.start, 1e-9)
+            eta = (self.total - self.done) / rate if rate > 0 else math.inf
+            self.logger.info("%s: %d/%d points, %.3g points/s, ETA %.0f s",
+                             self.label, self.done, self.total, rate, eta)
+
+
+# --- one wavenumber pair --------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PointResult:
+    """theta and t_max at one (alpha, beta, R), with max Re(lambda) of the system bounded.
+
+    ``status``: OK; UNSTABLE (theta = inf, growth_rate > 0 says how fast); EXCLUDED
+    (alpha = beta = 0); FAILED (no Riccati solution met the residual check).
+    """
+
+    theta: float
+    t_max: float
+    growth_rate: float
+    status: int
+    residual: float = math.nan
+
+
+EXCLUDED_POINT = PointResult(math.nan, math.nan, math.nan, EXCLUDED)
+
+
+def _max_real(matrix: NDArray) -> float:
+    return float(np.linalg.eigvals(matrix).real.max())
+
+
+def open_loop_point(alpha: float, beta: float, reynolds: float, N: int) -> PointResult:
+    """theta_OL, t_max (section 5.1) and the least stable eigenvalue's real part."""
+    if alpha == 0 and beta == 0:
+        return EXCLUDED_POINT
+    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)))
+    try:
+        bound = open_loop_bound(model)
+    except UnstableSystemError:
+        return PointResult(math.inf, math.nan, _max_real(model.A_velocity_internal), UNSTABLE)
+    return PointResult(bound.theta, bound.t_max,
+                       float(bound.transient.eigenvalues.real.max()), OK)
+
+
+def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float) -> PointResult:
+    """theta_LQR of A - BK with K designed for this very (alpha, beta, R) (eq. 6-8)."""
+    if alpha == 0 and beta == 0:
+        return EXCLUDED_POINT
+    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)))
+    try:
+        reg = lqr(model, float(r), fallback=True)
+    except RiccatiAccuracyError:
+        return PointResult(math.nan, math.nan, math.nan, FAILED)
+    residual = reg.riccati.residual
+    try:
+        bound = closed_loop_bound(model, reg.K_complex)
+    except UnstableSystemError:
+        growth = _max_real(state_feedback_matrix(model, reg.K_complex))
+        return PointResult(math.inf, math.nan, growth, UNSTABLE, residual)
+    return PointResult(bound.theta, bound.t_max, float(bound.transient.eigenvalues.real.max()),
+                       OK, residual)
+
+
+PointFunction = Callable[[float, float], PointResult]
+
+
+def point_function(system: str, reynolds: float, N: int, r: float | None = None
+                   ) -> PointFunction:
+    """(alpha, beta) -> :class:`PointResult` for the open loop ('ol') or LQR ('lqr', weight r)."""
+    if system == "ol":
+        return lambda a, b: open_loop_point(a, b, reynolds, N)
+    if system == "lqr":
+        if r is None:
+            raise ValueError("the LQR system needs a control weight r")
+        return lambda a, b: lqr_point(a, b, reynolds, N, r)
+    raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
+
+
+# --- maps -----------------------------------------------------------------------------
+
+MAP_FIELDS = ("theta", "t_max", "growth_rate", "status", "residual")
+
+
+def map_row(point: PointFunction, alpha: float, betas: Sequence[float],
+            progress: Progress | None = None) -> dict[str, NDArray]:
+    """One row of a map: every beta at one alpha (one workflow chunk)."""
+    results = []
+    for beta in betas:
+        results.append(point(float(alpha), float(beta)))
+        if progress is not None:
+            progress.step()
+    row = {name: np.array([getattr(p, name) for p in results]) for name in MAP_FIELDS}
+    row["status"] = row["status"].astype(np.int64)
+    return row | {"alpha": np.float64(alpha), "beta": np.asarray(betas, dtype=float)}
+
+
+def merge_rows(rows: Sequence[dict]) -> dict[str, NDArray]:
+    """Stack rows (any order) into maps indexed [alpha, beta]; the rows must share beta."""
+    rows = sorted(rows, key=lambda row: float(row["alpha"]))
+    betas = np.asarray(rows[0]["beta"])
+    for row in rows[1:]:
+        if not np.array_equal(np.asarray(row["beta"]), betas):
+            raise ValueError(f"row alpha = {float(row['alpha'])} has a different beta grid")
+    alphas = np.array([float(row["alpha"]) for row in rows])
+    if len(np.unique(alphas)) != len(alphas):
+        raise ValueError(f"duplicate alpha rows: {alphas}")
+    merged = {name: np.stack([np.asarray(row[name]) for row in rows]) for name in MAP_FIELDS}
+    return merged | {"alpha": alphas, "beta": betas}
+
+
+def compute_map(point: PointFunction, alphas: Sequence[float], betas: Sequence[float],
+                logger: logging.Logger | None = None) -> dict[str, NDArray]:
+    """The whole map in one call (what the chunked workflow must reproduce)."""
+    progress = Progress(len(alphas) * len(betas), "map", logger)
+    return merge_rows([map_row(point, a, betas, progress) for a in alphas])
+
+
+def map_maximum(data: dict) -> tuple[float, float, float, float]:
+    """(alpha, beta, theta, t_max) of the largest finite theta of a merged map."""
+    theta = np.where(data["status"] == OK, data["theta"], -np.inf)
+    i, j = np.unravel_index(np.argmax(theta), theta.shape)
+    return (float(data["alpha"][i]), float(data["beta"][j]), float(data["theta"][i, j]),
+            float(data["t_max"][i, j]))
+
+
+# --- resolution: N from a convergence check -------------------------------------------
+
+class ResolutionError(RuntimeError):
+    """theta did not converge to the tolerance over the candidate N."""
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The N chosen by :func:`converged_resolution` and the evidence for it.
+
+    ``values[i, k]`` is the checked quantity at ``candidates[i]`` and probe k (NaN where it is
+    infinite or undefined); ``changes[i]`` the largest relative change from candidates[i] to
+    candidates[i + 1].  N = candidates[i] for the first i with changes[i] <= tolerance.
+    """
+
+    N: int
+    candidates: NDArray[np.int64]
+    values: NDArray[np.float64]
+    changes: NDArray[np.float64]
+    tolerance: float
+
+
+def relative_change(coarse: NDArray, fine: NDArray) -> float:
+    """max |coarse - fine| / |fine| over the entries finite in both (NaN if there are none)."""
+    coarse, fine = np.asarray(coarse, float), np.asarray(fine, float)
+    ok = np.isfinite(coarse) & np.isfinite(fine)
+    if not ok.any():
+        return math.nan
+    return float(np.max(np.abs(coarse[ok] - fine[ok]) / np.abs(fine[ok])))
+
+
+def converged_resolution(evaluate: Callable[[int], NDArray], candidates: Sequence[int],
+                         tolerance: float, what: str = "theta",
+                         logger: logging.Logger | None = None) -> Resolution:
+    """The smallest candidate N whose ``evaluate(N)`` agrees with the next candidate's to
+    ``tolerance`` (relative, at every probe where both are finite).
+
+    Candidates are evaluated in increasing order and only as far as needed.
+    """
+    candidates = sorted(int(n) for n in candidates)
+    if len(candidates) < 2:
+        raise ValueError(f"need at least two candidate N, got {candidates}")
+    logger = logger or log
+    values = [np.asarray(evaluate(candidates[0]), dtype=float)]
+    changes: list[float] = []
+    for i, N_next in enumerate(candidates[1:], start=1):
+        values.append(np.asarray(evaluate(N_next), dtype=float))
+        changes.append(relative_change(values[-2], values[-1]))
+        logger.info("%s: N = %d -> %d, largest relative change %.3g (tolerance %g)", what,
+                    candidates[i - 1], N_next, changes[-1], tolerance)
+        if math.isnan(changes[-1]):
+            raise ResolutionError(f"{what}: no probe is finite (all unstable or failed)")
+        if changes[-1] <= tolerance:
+            return Resolution(candidates[i - 1], np.array(candidates[: i + 1]),
+                              np.vstack(values), np.array(changes), float(tolerance))
+    raise ResolutionError(
+        f"{what}: not converged to {tolerance:g} by N = {candidates[-1]} "
+        f"(last relative change {changes[-1]:.3g}); add larger candidate N"
+    )
+
+
+def probe_points(alphas: Sequence[float], betas: Sequence[float],
+                 extra: Sequence[tuple[float, float]] = ()) -> list[tuple[float, float]]:
+    """Corners, edge midpoints and centre of the grid's box (and ``extra`` points inside it),
+    alpha = beta = 0 left out: where resolution needs are largest (large k) and smallest."""
+    a_lo, a_hi, b_lo, b_hi = min(alphas), max(alphas), min(betas), max(betas)
+    a_mid, b_mid = 0.5 * (a_lo + a_hi), 0.5 * (b_lo + b_hi)
+    points = [(a, b) for a in (a_lo, a_mid, a_hi) for b in (b_lo, b_mid, b_hi)]
+    points += [(a, b) for a, b in extra if a_lo <= a <= a_hi and b_lo <= b <= b_hi]
+    unique = list(dict.fromkeys((float(a), float(b)) for a, b in points))
+    return [(a, b) for a, b in unique if not (a == 0 and b == 0)]
+
+
+def map_resolution(system: str, reynolds: float, probes: Sequence[tuple[float, float]],
+                   candidates: Sequence[int], tolerance: float, r: float | None = None,
+                   logger: logging.Logger | None = None) -> Resolution:
+    """N for a map: theta at every probe converged to ``tolerance`` (unstable probes skipped)."""
+    def evaluate(N: int) -> NDArray:
+        point = point_function(system, reynolds, N, r)
+        results = [point(a, b) for a, b in probes]
+        return np.array([p.theta if p.status == OK else math.nan for p in results])
+
+    return converged_resolution(evaluate, candidates, tolerance, f"{system} map resolution",
+                                logger)
+
+
+# --- the optimum over (alpha, beta) ---------------------------------------------------
+
+@dataclass(frozen=True)
+class Optimum:
+    """The maximiser of theta over (alpha, beta), refined from the best grid point."""
+
+    alpha: float
+    beta: float
+    theta: float
+    t_max: float
+    grid: dict  # the coarse map it started from (merge_rows layout)
+    evaluations: int
+    converged: bool  # the optimiser's own success flag
+    message: str
+
+
+REFINE_OPTIONS = {"eps": 1e-6, "ftol": 1e-13, "gtol": 1e-9, "maxiter": 200}
+
+
+def refine_optimum(point: PointFunction, start: tuple[float, float],
+                   bounds: Sequence[tuple[float, float | None]] = ((0.0, None), (0.0, None)),
+                   ) -> tuple[float, float, PointResult, int, bool, str]:
+    """Maximise log theta from ``start`` with L-BFGS-B (finite-difference gradient).
+
+    A coordinate whose bounds are equal stays fixed (e.g. alpha = 0).  Unstable or failed
+    points count as theta = 1 (no growth) so the search turns away from them.
+    """
+    calls = [0]
+    free = [i for i, (lo, hi) in enumerate(bounds) if hi is None or hi > lo]
+    x_full = np.array(start, dtype=float)
+
+    def full(x: NDArray) -> NDArray:
+        y = x_full.copy()
+        y[free] = x
+        return y
+
+    def objective(x: NDArray) -> float:
+        calls[0] += 1
+        a, b = full(x)
+        if a == 0 and b == 0:
+            return 0.0
+        p = point(float(a), float(b))
+        return -math.log(p.theta) if p.status == OK and p.theta > 0 else 0.0
+
+    if not free:
+        best = point(*start)
+        return start[0], start[1], best, 1, True, "no free coordinate"
+    result = minimize(objective, x_full[free], method="L-BFGS-B",
+                      bounds=[bounds[i] for i in free], options=REFINE_OPTIONS)
+    a, b = full(result.x)
+    best = point(float(a), float(b))
+    start_point = point(*start)
+    if not (best.status == OK and best.theta >= start_point.theta):  # never worse than start
+        a, b, best = start[0], start[1], start_point
+    return float(a), float(b), best, calls[0] + 2, bool(result.success), str(result.message)
+
+
+def optimum(point: PointFunction, alphas: Sequence[float], betas: Sequence[float],
+            bounds: Sequence[tuple[float, float | None]] = ((0.0, None), (0.0, None)),
+            logger: logging.Logger | None = None) -> Optimum:
+    """The worst (alpha, beta) for ``point``: the grid maximum, refined by L-BFGS-B.
+
+    Raises :class:`UnstableSystemError` naming a point where theta is infinite (above the
+    critical Reynolds number the open-loop optimum does not exist).
+    """
+    grid = compute_map(point, alphas, betas, logger)
+    unstable = np.argwhere(grid["status"] == UNSTABLE)
+    if len(unstable):
+        i, j = unstable[0]
+        raise UnstableSystemError(
+            f"unstable at alpha = {grid['alpha'][i]:g}, beta = {grid['beta'][j]:g} "
+            f"(max Re(lambda) = {grid['growth_rate'][i, j]:.4g}): theta is infinite there"
+        )
+    if not np.any(grid["status"] == OK):
+        raise ValueError("no grid point has a finite theta")
+    a0, b0, _, _ = map_maximum(grid)
+    a, b, best, calls, success, message = refine_optimum(point, (a0, b0), bounds)
+    return Optimum(a, b, best.theta, best.t_max, grid, grid["theta"].size + calls, success,
+                   message)
+
+
+@dataclass(frozen=True)
+class ScalingPoint:
+    """The optimum at one Reynolds number, with N from a convergence check at the optimum."""
+
+    optimum: Optimum
+    N: int
+    resolution: Resolution
+
+
+def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
+                      betas: Sequence[float], candidates: Sequence[int], tolerance: float,
+                      r: float | None = None, logger: logging.Logger | None = None
+                      ) -> ScalingPoint:
+    """:func:`optimum` at the smallest candidate N whose optimal theta changes by at most
+    ``tolerance`` at the next candidate; the search is refined again from the previous
+    optimum whenever N grows.  Unstable grid points are allowed (LQR above Rc), and counted.
+    """
+    logger = logger or log
+    candidates = sorted(int(n) for n in candidates)
+    values, changes = [], []
+    opt: Optimum | None = None
+    for i, N in enumerate(candidates[:-1]):
+        point = point_function(system, reynolds, N, r)
+        if opt is None:
+            grid = compute_map(point, alphas, betas, logger)
+            if not np.any(grid["status"] == OK):
+                raise ValueError(f"{system} at R = {reynolds:g}: no grid point is finite")
+            a0, b0, _, _ = map_maximum(grid)
+        else:
+            grid, a0, b0 = opt.grid, opt.alpha, opt.beta
+        a, b, best, calls, success, message = refine_optimum(point, (a0, b0))
+        opt = Optimum(a, b, best.theta, best.t_max, grid, calls, success, message)
+        check = point_function(system, reynolds, candidates[i + 1], r)(a, b)
+        values.append([best.theta, check.theta])
+        changes.append(relative_change([best.theta], [check.theta]))
+        logger.info("%s optimum at R = %g: N = %d theta = %.8g at (%.6g, %.6g); N = %d: %.8g "
+                    "(change %.3g)", system, reynolds, N, best.theta, a, b, candidates[i + 1],
+                    check.theta, changes[-1])
+        if changes[-1] <= tolerance:
+            resolution = Resolution(N, np.array(candidates[: i + 2]), np.array(values),
+                                    np.array(changes), float(tolerance))
+            return ScalingPoint(opt, N, resolution)
+    raise ResolutionError(f"{system} optimum at R = {reynolds:g}: not converged to "
+                          f"{tolerance:g} by N = {candidates[-1]}")
+
+
+def power_law(x: Sequence[float], y: Sequence[float]) -> tuple[float, float]:
+    """Least-squares fit y = c x^p on log-log axes: returns (p, c)."""
+    p, log_c = np.polyfit(np.log(np.asarray(x, float)), np.log(np.asarray(y, float)), 1)
+    return float(p), float(math.exp(log_c))
+
+
+# --- off-design robustness ------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Design:
+    """The paper's LQR gain K and LQE gain L, designed on ``model`` (section 4)."""
+
+    model: PlantModel
+    K_complex: NDArray[np.complex128]
+    L_complex: NDArray[np.complex128]
+    lqr_residual: float
+    lqe_residual: float
+
+
+def design_controllers(model: PlantModel, r: float, s: float, process_noise: str) -> Design:
+    """LQR (weight r) and LQE (weight s, process noise of eq. 16) on the design model."""
+    reg = lqr(model, float(r))
+    est = lqe(model, float(s), process_noise)
+    return Design(model, reg.K_complex, est.L_complex, reg.riccati.residual,
+                  est.riccati.residual)
+
+
+def zero_estimate_bound(M: NDArray, factor: NDArray, dt: float, t_end: float
+                        ) -> tuple[float, float]:
+    """max over t <= t_end and unit-energy plant states x0 of E(x(t)), estimator from zero.
+
+    For the LQG loop z = [x; x_hat], dz/dt = M z, z(0) = [x0; 0] (the paper's experiment,
+    section 6.5, with the worst x0 rather than one): epsilon(t) =
+    sigma_max^2(R_S [I 0] e^{Mt} [I; 0] R_S^-1), with E = ||factor x||^2 and factor = U R_S.
+    Sampled every dt with the exact transition matrix, the best sample refined by a bounded
+    scalar search.  Returns (theta, t_max).
+    """
+    n = factor.shape[1]
+    _, R_S = np.linalg.qr(factor)
+    R_inv = sla.solve_triangular(R_S, np.eye(n))
+    Z0 = np.zeros((M.shape[0], n), dtype=complex)
+    Z0[:n] = R_inv
+
+    def epsilon_of(Z: NDArray) -> float:
+        return float(sla.svdvals(R_S @ Z[:n], check_finite=False)[0] ** 2)
+
+    step = sla.expm(M * dt)
+    Z, eps = Z0, [1.0]
+    for _ in range(int(round(t_end / dt))):
+        Z = step @ Z
+        eps.append(epsilon_of(Z))
+    k = int(np.argmax(eps))
+    if k == 0:
+        return 1.0, 0.0
+
+    def negative(t: float) -> float:
+        return -epsilon_of(sla.expm(M * t) @ Z0)
+
+    lo, hi = (k - 1) * dt, min(k + 1, len(eps) - 1) * dt
+    res = minimize_scalar(negative, bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-6 * max(dt, 1.0)})
+    if -res.fun > eps[k]:
+        return float(-res.fun), float(res.x)
+    return float(eps[k]), k * dt
+
+
+@dataclass(frozen=True)
+class OffDesign:
+    """The design's loops around a plant at another Reynolds number.
+
+    ``lqg_peak`` is the paper's experiment (Table 2): peak plant energy from ``x0`` (unit
+    energy) with zero initial estimate; ``lqg_theta`` the same maximised over x0.
+    """
+
+    reynolds: float
+    lqr_growth: float
+    lqr_theta: float
+    lqr_t_max: float
+    lqg_growth: float
+    lqg_theta: float
+    lqg_t_max: float
+    lqg_peak: float
+    lqg_peak_time: float
+
+
+SENSORS = ("plant", "design")
+
+
+def off_design_plant(design: Design, reynolds: float, sensors: str = "plant") -> PlantModel:
+    """The design's flow (same alpha, beta, N, outputs) at another Reynolds number.
+
+    ``sensors``: "plant" measures the plant's own wall shear (with ``shear_stress`` the
+    stress (1/R) du/dy at the plant's R: what a stress sensor reads); "design" keeps the
+    design's output matrix (the sensor scaled as if R were still the design value).
+    """
+    if sensors not in SENSORS:
+        raise ValueError(f"sensors must be one of {SENSORS}, got {sensors!r}")
+    p, m = design.model.params, design.model
+    plant = build_model(FlowParameters(p.alpha, p.beta, float(reynolds), p.N), m.outputs,
+                        shear_stress=m.shear_stress, discretisation=m.discretisation)
+    if sensors == "design":
+        plant = replace(plant, C=m.C, C_internal=m.C_internal)
+    return plant
+
+
+def lqr_growth(design: Design, reynolds: float) -> float:
+    """max Re(lambda) of A(R) - B K_design."""
+    return _max_real(state_feedback_matrix(off_design_plant(design, reynolds), design.K_complex))
+
+
+def lqg_growth(design: Design, reynolds: float, sensors: str = "plant") -> float:
+    """max Re(lambda) of the LQG loop (estimator on the design model) around the plant at R."""
+    plant = off_design_plant(design, reynolds, sensors)
+    return _max_real(estimator_loop_matrix(design.model, design.L_complex, design.K_complex,
+                                           plant))
+
+
+def off_design(design: Design, reynolds: float, dt: float, t_end: float,
+               x0: NDArray | None = None, sensors: str = "plant") -> OffDesign:
+    """Stability and theta of the design's LQR and LQG loops around the plant at ``reynolds``.
+
+    theta_LQR is the bound of eq. 26 for A(R) - B K; theta_LQG the worst zero-estimate growth
+    of :func:`zero_estimate_bound` over t <= t_end.  ``x0`` (a paper state) gives lqg_peak.
+    An unstable loop has theta = inf.
+    """
+    plant = off_design_plant(design, reynolds, sensors)
+    g_lqr = _max_real(state_feedback_matrix(plant, design.K_complex))
+    if g_lqr < 0:
+        b = closed_loop_bound(plant, design.K_complex)
+        theta_lqr, t_lqr = b.theta, b.t_max
+    else:
+        theta_lqr, t_lqr = math.inf, math.nan
+    M = estimator_loop_matrix(design.model, design.L_complex, design.K_complex, plant)
+    g_lqg = _max_real(M)
+    theta_lqg = t_lqg = peak_E = peak_t = math.nan
+    if g_lqg < 0:
+        S = energy_factor(plant, "internal")
+        theta_lqg, t_lqg = zero_estimate_bound(M, S, dt, t_end)
+        if x0 is not None:
+            z0 = np.concatenate([plant.from_paper @ x0, np.zeros(plant.layout.size)])
+            states = propagate(M, z0, dt, int(round(t_end / dt)))[:, : plant.layout.size]
+            energy = np.sum(np.abs(states @ S.T) ** 2, axis=1) / np.sum(np.abs(S @ z0[
+                : plant.layout.size]) ** 2)
+            peak_E, peak_t = peak(dt * np.arange(len(energy)), energy)
+    else:
+        theta_lqg = peak_E = math.inf
+    return OffDesign(float(reynolds), g_lqr, theta_lqr, t_lqr, g_lqg, theta_lqg, t_lqg,
+                     peak_E, peak_t)
+
+
+def stable_range(reynolds: Sequence[float], growth: Sequence[float], design_reynolds: float,
+                 growth_at: Callable[[float], float] | None = None) -> tuple[float, float]:
+    """The interval of R around the design point where the loop is stable (growth < 0).
+
+    From the samples; with ``growth_at`` each end inside the sampled range is located by
+    brentq between its last stable and first unstable sample.  An end that stays stable to
+    the last sample is that sample (the range extends at least so far).  NaN, NaN if the
+    loop is unstable at the design point.
+    """
+    R = np.asarray(reynolds, float)
+    g = np.asarray(growth, float)
+    order = np.argsort(R)
+    R, g = R[order], g[order]
+    d = int(np.argmin(np.abs(R - design_reynolds)))
+    if not g[d] < 0:
+        return math.nan, math.nan
+    lo = d
+    while lo > 0 and g[lo - 1] < 0:
+        lo -= 1
+    hi = d
+    while hi < len(R) - 1 and g[hi + 1] < 0:
+        hi += 1
+    ends = [float(R[lo]), float(R[hi])]
+    if growth_at is not None:
+        if lo > 0:
+            ends[0] = float(brentq(growth_at, R[lo - 1], R[lo], xtol=1e-6 * R[lo]))
+        if hi < len(R) - 1:
+            ends[1] = float(brentq(growth_at, R[hi], R[hi + 1], xtol=1e-6 * R[hi]))
+    return ends[0], ends[1]
