@@ -1,4 +1,4 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs} ...`` (issue 2, section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (issue 2, section 5).
 
 Bad arguments give one line on stderr and exit status 2 (argparse's convention).
 """
@@ -79,6 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     bound.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
+    _add_optimal_parser(sub)
     return parser
 
 
@@ -102,18 +103,54 @@ def _eigs(args: argparse.Namespace) -> dict:
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
 
 
+def _grid_points(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"grid must be an integer, got {text!r}") from None
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"grid must be >= 2, got {value}")
+    return value
+
+
+def _add_optimal_parser(sub) -> None:
+    """``optimal``: the worst (alpha, beta) at one R (grid maximum refined by L-BFGS-B)."""
+    optimal = sub.add_parser("optimal", help="wavenumber pair of the largest theta at R")
+    optimal.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
+    optimal.add_argument("--N", type=_discretisation, required=True, help="Chebyshev degree")
+    optimal.add_argument("--system", choices=("ol", "lqr"), default="ol")
+    optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)
+    optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
+    optimal.add_argument("--grid", type=_grid_points, default=9,
+                         help="points per axis of the starting grid (from 0 to the maximum)")
+    optimal.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _optimal(args: argparse.Namespace) -> dict:
+    from .studies import axis, optimum, point_function
+
+    point = point_function(args.system, args.reynolds, args.N, args.r)
+    best = optimum(point, axis(0.0, args.alpha_max, args.grid),
+                   axis(0.0, args.beta_max, args.grid))
+    return {"alpha": best.alpha, "beta": best.beta, "theta": best.theta, "t_max": best.t_max}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         with threadpool_limits(1):
-            result = {"bound": _bound, "eigs": _eigs}[args.command](args)
+            result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal}[args.command](args)
     except ValueError as err:  # invalid combinations the parser cannot see, unstable systems
         parser.exit(2, f"{parser.prog}: error: {err}\n")
     if args.json:
         print(json.dumps(result))
     elif args.command == "bound":
         print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}")
+    elif args.command == "optimal":
+        print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}, "
+              f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
     else:
         for re, im in result["eigenvalues"]:
             print(f"{re: .12e} {im:+.12e}j")

@@ -321,7 +321,8 @@ class Optimum:
     message: str
 
 
-REFINE_OPTIONS = {"eps": 1e-6, "ftol": 1e-13, "gtol": 1e-9, "maxiter": 200}
+REFINE_OPTIONS = {"eps": 1e-6, "ftol": 1e-12, "gtol": 1e-7, "maxiter": 200}
+SNAP = 1e-5  # relative distance to a bound within which the optimum is moved onto it
 
 
 def refine_optimum(point: PointFunction, start: tuple[float, float],
@@ -354,8 +355,20 @@ def refine_optimum(point: PointFunction, start: tuple[float, float],
         return start[0], start[1], best, 1, True, "no free coordinate"
     result = minimize(objective, x_full[free], method="L-BFGS-B",
                       bounds=[bounds[i] for i in free], options=REFINE_OPTIONS)
-    a, b = full(result.x)
-    best = point(float(a), float(b))
+    x = full(result.x)
+    # L-BFGS-B stops a finite-difference step short of an optimum on a bound (alpha = 0 for
+    # the open loop): snap to the bound where that is not worse.
+    best = point(float(x[0]), float(x[1]))
+    for i in free:
+        lo = bounds[i][0]
+        if lo is not None and x[i] != lo and abs(x[i] - lo) <= SNAP * max(1.0, abs(x[i])):
+            y = x.copy()
+            y[i] = lo
+            snapped = point(float(y[0]), float(y[1])) if y.any() else EXCLUDED_POINT
+            calls[0] += 1
+            if snapped.status == OK and snapped.theta >= best.theta - 1e-12 * best.theta:
+                x, best = y, snapped
+    a, b = x
     start_point = point(*start)
     if not (best.status == OK and best.theta >= start_point.theta):  # never worse than start
         a, b, best = start[0], start[1], start_point

@@ -96,8 +96,12 @@ def map_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: fl
 def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[float]) -> dict:
     """Stack chunk artefacts into a map and check it covers exactly the configured grid."""
     merged = merge_rows([read_h5(path)[0] for path in chunks])
-    if not (np.allclose(merged["alpha"], alphas, rtol=0, atol=1e-12)
-            and np.allclose(merged["beta"], betas, rtol=0, atol=1e-12)):
+
+    def same(values, grid) -> bool:
+        values, grid = np.asarray(values, float), np.asarray(grid, float)
+        return values.shape == grid.shape and np.allclose(values, grid, rtol=0, atol=1e-12)
+
+    if not (same(merged["alpha"], alphas) and same(merged["beta"], betas)):
         raise ValueError(f"chunks cover alpha {merged['alpha']}, beta {merged['beta']}; "
                          f"the grid is alpha {list(alphas)}, beta {list(betas)}")
     return merged
