@@ -3,6 +3,8 @@
 # LQR and LQG.  Every study runs as chunks, each its own job whose artefact path spells
 # out the parameters it was computed with, so a changed grid or N reruns only the chunks
 # it changes; N comes from a convergence check (a checkpoint) that the chunk paths carry.
+import os
+
 from poiseuille_control.studies import axis, axis_label, number_label, probe_points
 from poiseuille_control.study_stages import resolution_N
 
@@ -66,24 +68,30 @@ def robustness_chunks(wildcards):
             "chunks": [f"{SR}/chunks/robustness/N{N}/R{number_label(R)}.h5" for R in ROBUST_R]}
 
 
-def map_N(label):
-    """N of a map from its resolution checkpoint (for the figure captions)."""
-    return lambda w: resolution_N(
-        checkpoints.study_map_resolution.get(system=label, R=MAP_R).output[0])
+def map_resolution(label):
+    """The resolution checkpoint output of a map (an input function: waits for it)."""
+    return lambda w: checkpoints.study_map_resolution.get(system=label, R=MAP_R).output[0]
 
 
-# figure -> (file stem, artefacts drawn, resolution checkpoint output or None, N for caption)
+def caption_N(wildcards, input):
+    """N of the study (for the report caption), read from its resolution artefact.
+
+    Before the checkpoint has run its output is only a placeholder input; once it has, the
+    job is rebuilt with the real value, which is what runs and what the report shows.
+    """
+    if "resolution" not in input.keys():
+        return "per R"
+    return resolution_N(input.resolution) if os.path.exists(input.resolution) else "pending"
+
+
+# figure -> (file stem, artefacts drawn, resolution checkpoint output or None)
 STUDY_FIGURES = {
-    "study_growth_map": ("growth_map", {"map": f"{SR}/growth_map.h5"},
-                         f"{SR}/resolution/ol_map_R{MAP_R}.h5", map_N("ol")),
+    "study_growth_map": ("growth_map", {"map": f"{SR}/growth_map.h5"}, map_resolution("ol")),
     "study_control_map": ("control_map", {"map": f"{SR}/control_map.h5"},
-                          f"{SR}/resolution/{LQR_MAP}_map_R{MAP_R}.h5", map_N(LQR_MAP)),
-    "study_scaling": ("reynolds_scaling", {"scaling": f"{SR}/reynolds_scaling.h5"}, None,
-                      "chosen per R (see the table)"),
+                          map_resolution(LQR_MAP)),
+    "study_scaling": ("reynolds_scaling", {"scaling": f"{SR}/reynolds_scaling.h5"}, None),
     "study_robustness": ("robustness", {"robustness": f"{SR}/robustness.h5"},
-                         f"{SR}/resolution/robustness.h5",
-                         lambda w: resolution_N(
-                             checkpoints.robustness_resolution.get().output[0])),
+                         lambda w: checkpoints.robustness_resolution.get().output[0]),
 }
 
 
@@ -331,7 +339,7 @@ rule robustness:
         "../scripts/stage.py"
 
 
-for _name, (_stem, _inputs, _resolution, _N) in STUDY_FIGURES.items():
+for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
 
     rule:
         name:
@@ -347,7 +355,7 @@ for _name, (_stem, _inputs, _resolution, _N) in STUDY_FIGURES.items():
         params:
             stage="study_stages.study_figure_stage",
             figure=_name,
-            N=_N,
+            N=caption_N,
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         script:

@@ -1,0 +1,97 @@
+"""The studies through Snakemake on config/quick.yaml (issue 12): chunks, merge, reruns.
+
+Runs on a temporary copy of the workflow (see test_workflow.copy_workflow).
+"""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+from threadpoolctl import threadpool_limits
+
+from poiseuille_control import studies as st
+from poiseuille_control.artefacts import read_h5
+
+from .test_workflow import SNAKEMAKE, copy_workflow, planned_rules, with_config
+
+pytestmark = pytest.mark.e2e
+
+STUDY_RULES = {"study_map_resolution", "growth_map_chunk", "control_map_chunk", "growth_map",
+               "control_map", "scaling_chunk", "reynolds_scaling", "robustness_resolution",
+               "robustness_design", "robustness_chunk", "robustness", "study_growth_map",
+               "study_control_map", "study_scaling", "study_robustness", "studies"}
+
+
+def snakemake(work, *args: str, config: str = "config/quick.yaml"):
+    """snakemake [targets and options] with the targets first (--configfile takes several)."""
+    return subprocess.run([str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config],
+                          cwd=work, capture_output=True, text=True, timeout=1200)
+
+
+@pytest.fixture(scope="module")
+def studied(tmp_path_factory):
+    work = copy_workflow(tmp_path_factory.mktemp("studies"))
+    result = snakemake(work, "studies")
+    assert result.returncode == 0, result.stderr[-5000:]
+    return work
+
+
+def test_studies_write_artefact_csv_and_figure_each(studied):
+    for stem in ("growth_map", "control_map", "reynolds_scaling", "robustness"):
+        for ext in ("h5", "csv", "png", "pdf"):
+            assert (studied / f"results/studies/{stem}.{ext}").stat().st_size > 200
+        data, attrs = read_h5(studied / f"results/studies/{stem}.h5")
+        assert "git_revision" in attrs
+    grid, attrs = read_h5(studied / "results/studies/growth_map.h5")
+    assert int(attrs["N"]) == int(grid["resolution/N"])  # N from the convergence check
+    assert grid["resolution/changes"][-1] <= grid["resolution/tolerance"]
+
+
+def test_workflow_map_equals_the_unchunked_map(studied):
+    grid, attrs = read_h5(studied / "results/studies/growth_map.h5")
+    point = st.point_function("ol", float(attrs["reynolds"]), int(attrs["N"]))
+    with threadpool_limits(1):
+        whole = st.compute_map(point, grid["alpha"], grid["beta"])
+    for name in ("theta", "t_max", "status"):
+        np.testing.assert_array_equal(grid[name], whole[name])
+    log = next((studied / "results/logs/studies/ol_map").glob("*.log")).read_text()
+    assert "points/s" in log and "ETA" in log
+
+
+def test_studies_are_not_part_of_the_paper(studied):
+    assert not STUDY_RULES & set(planned_rules(snakemake(studied, "-n")))
+    assert planned_rules(snakemake(studied, "studies", "-n")) == {}
+
+
+def test_refining_alpha_runs_only_the_new_rows(studied):
+    config = with_config(studied, lambda c: c["studies"]["maps"]["alpha"].update(num=5))
+    rules = planned_rules(snakemake(studied, "studies", "-n", config=config))
+    assert rules.pop("growth_map_chunk") == 2 and rules.pop("control_map_chunk") == 2
+    assert set(rules) == {"growth_map", "control_map", "study_growth_map",
+                          "study_control_map", "studies"}
+
+
+def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
+    config = with_config(studied, lambda c: c["studies"]["maps"]["beta"].update(num=4))
+    rules = planned_rules(snakemake(studied, "studies", "-n", config=config))
+    assert rules["growth_map_chunk"] == rules["control_map_chunk"] == 3
+    assert not {"scaling_chunk", "robustness_chunk", "study_map_resolution"} & set(rules)
+
+
+def test_bad_studies_config_is_one_line(studied):
+    config = with_config(studied, lambda c: c["studies"]["maps"]["alpha"].update(num=0))
+    result = snakemake(studied, "studies", "-n", config=config)
+    assert result.returncode != 0
+    assert "config error: studies.maps.alpha.num" in result.stderr
+
+
+def test_report_has_the_study_figures_with_their_N(studied):
+    result = snakemake(studied, "studies", "--report", "results/studies/report.html")
+    assert result.returncode == 0, result.stderr[-3000:]
+    html = (studied / "results/studies/report.html").read_text(errors="replace")
+    _, attrs = read_h5(studied / "results/studies/growth_map.h5")
+    assert "Growth map (beyond the paper)" in html
+    assert f"with N = {int(attrs['N'])}" in html
+    assert "Off-design robustness" in html
