@@ -136,6 +136,11 @@ def _optimal(args: argparse.Namespace) -> dict:
     return {"alpha": best.alpha, "beta": best.beta, "theta": best.theta, "t_max": best.t_max}
 
 
+def _optimal_text(result: dict) -> str:
+    return (f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}, "
+            f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -149,8 +154,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     elif args.command == "bound":
         print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}")
     elif args.command == "optimal":
-        print(f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}, "
-              f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
+        print(_optimal_text(result))
     else:
         for re, im in result["eigenvalues"]:
             print(f"{re: .12e} {im:+.12e}j")
