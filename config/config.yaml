@@ -73,6 +73,10 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
     alpha: {start: 0.0, stop: 2.0, num: 9}
     beta: {start: 0.0, stop: 4.0, num: 9}
     r: 128.0
+    # theta_LQR converges only like ~1/N at low R (R = 500: 143.42 at N = 48, 143.52 at 64,
+    # 143.57 at 80): 1e-4 is out of reach of N <= 128 there, so the LQR optimum is checked to
+    # this instead (the tolerance reached is in the artefact).
+    lqr_tolerance: 1.0e-3
   robustness:                # the paper's LQR and LQG (case, lqr.r, lqe.*) at other R
     design_reynolds: 5000.0
     reynolds: {start: 1000.0, stop: 10000.0, num: 19}

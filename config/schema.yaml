@@ -171,6 +171,7 @@ properties:
         additionalProperties: false
         required: [reynolds, lqr_supercritical, alpha, beta, r]
         properties:
+          lqr_tolerance: {$ref: "#/definitions/positive"}
           reynolds:
             allOf:
               - {$ref: "#/definitions/reynolds_list"}

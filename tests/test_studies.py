@@ -21,7 +21,7 @@ from poiseuille_control.cli import main
 from poiseuille_control.energy import energy_factor
 from poiseuille_control.linsim import estimator_loop_matrix, state_feedback_matrix
 from poiseuille_control.model import FlowParameters, build_model
-from poiseuille_control.synthesis import lqr
+from poiseuille_control.synthesis import lqr, solve_care
 
 
 @pytest.fixture(autouse=True)
@@ -259,6 +259,18 @@ def test_lqr_fallback_solves_once_and_gives_the_same_gain():
     model = build_model(FlowParameters(0.5, 1.5, 5000.0, 20))
     full, fast = lqr(model, 128.0), lqr(model, 128.0, fallback=True)
     assert set(full.riccati.residuals) == {"scipy", "slycot"}
-    assert list(fast.riccati.residuals) == ["scipy"]  # the first solver passed the check
-    assert fast.riccati.residual < 1e-9
-    np.testing.assert_allclose(fast.K, full.K, rtol=1e-6, atol=1e-12 * np.abs(full.K).max())
+    assert list(fast.riccati.residuals) == ["newton"]  # the first solver passed the check
+    assert fast.riccati.residual < 1e-12
+    np.testing.assert_allclose(fast.K, full.K, rtol=1e-8, atol=1e-10 * np.abs(full.K).max())
+
+
+def test_newton_solver_on_a_real_system_and_falling_back_when_the_check_fails():
+    rng = np.random.default_rng(1)
+    A = rng.standard_normal((6, 6)) - 3 * np.eye(6)
+    B, Q, R = rng.standard_normal((6, 2)), np.eye(6), np.eye(2)
+    sol = solve_care(A, B, Q, R, ["newton"])
+    assert sol.P.shape == (6, 6) and sol.residual < 1e-13
+    # a threshold no solver meets: every one is tried and the best is kept
+    tried = solve_care(A, B, Q, R, ["newton", "scipy", "slycot"], accept_below=1e-30)
+    assert set(tried.residuals) == {"newton", "scipy", "slycot"}
+    assert tried.residual == min(tried.residuals.values())

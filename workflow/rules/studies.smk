@@ -139,7 +139,8 @@ rule scaling_chunk:
         alpha=lambda w: w.alpha_axis,
         beta=lambda w: w.axis,
         candidates=CANDIDATES,
-        tolerance=TOLERANCE,
+        tolerance=lambda w: SCALING.get("lqr_tolerance", TOLERANCE)
+        if w.loop.startswith("lqr") else TOLERANCE,
     resources:
         runtime=120,
         mem_mb=1000,
