@@ -162,6 +162,7 @@ properties:
         additionalProperties: false
         required: [reynolds, alpha, beta, r]
         properties:
+          tolerance: {$ref: "#/definitions/positive"}
           reynolds: {$ref: "#/definitions/positive"}
           alpha: {$ref: "#/definitions/axis"}
           beta: {$ref: "#/definitions/axis"}
@@ -185,6 +186,7 @@ properties:
         additionalProperties: false
         required: [design_reynolds, reynolds, sensors, dt, t_end]
         properties:
+          tolerance: {$ref: "#/definitions/positive"}
           design_reynolds: {$ref: "#/definitions/positive"}
           reynolds:
             allOf:

@@ -410,11 +410,13 @@ class ScalingPoint:
 
 def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
                       betas: Sequence[float], candidates: Sequence[int], tolerance: float,
-                      r: float | None = None, logger: logging.Logger | None = None
-                      ) -> ScalingPoint:
+                      r: float | None = None, logger: logging.Logger | None = None,
+                      final_grid: bool = False) -> ScalingPoint:
     """:func:`optimum` at the smallest candidate N whose optimal theta changes by at most
     ``tolerance`` at the next candidate; the search is refined again from the previous
-    optimum whenever N grows.  Unstable grid points are allowed (LQR above Rc), and counted.
+    optimum whenever N grows.  Unstable grid points are allowed (LQR above Rc), and counted:
+    on the grid of the first candidate N, or with ``final_grid`` on the grid evaluated again
+    at the N chosen (so that "every pair stabilised" is a statement at that N).
     """
     logger = logger or log
     candidates = sorted(int(n) for n in candidates)
@@ -440,6 +442,8 @@ def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
         if changes[-1] <= tolerance:
             resolution = Resolution(N, np.array(candidates[: i + 2]), np.array(values),
                                     np.array(changes), float(tolerance))
+            if final_grid and i > 0:
+                opt = replace(opt, grid=compute_map(point, alphas, betas, logger))
             return ScalingPoint(opt, N, resolution)
     raise ResolutionError(f"{system} optimum at R = {reynolds:g}: not converged to "
                           f"{tolerance:g} by N = {candidates[-1]}")

@@ -167,11 +167,13 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
 
 def scaling_chunk_stage(output: str, system: str, reynolds: float, alpha: str, beta: str,
                         candidates: Sequence[int], tolerance: float,
-                        r: float | None = None) -> None:
-    """The optimum over (alpha, beta) at one R, N from the convergence check at the optimum."""
+                        r: float | None = None, final_grid: bool = False) -> None:
+    """The optimum over (alpha, beta) at one R, N from the convergence check at the optimum;
+    with ``final_grid`` (LQR above Rc) the stabilisation of every grid pair is checked at
+    that N."""
     alphas, betas = parse_axis_label(alpha), parse_axis_label(beta)
     sp = converged_optimum(system, float(reynolds), alphas, betas, candidates,
-                           float(tolerance), r, log)
+                           float(tolerance), r, log, final_grid=bool(final_grid))
     opt, status = sp.optimum, sp.optimum.grid["status"]
     datasets = {"alpha": opt.alpha, "beta": opt.beta, "theta": opt.theta, "t_max": opt.t_max,
                 "evaluations": opt.evaluations, "N": sp.N,
@@ -183,6 +185,7 @@ def scaling_chunk_stage(output: str, system: str, reynolds: float, alpha: str, b
     write_h5(output, datasets, {"study": "scaling-point", "system": system,
                                 "reynolds": float(reynolds), "N": sp.N, "r": r,
                                 "optimiser_converged": opt.converged,
+                                "tolerance": float(tolerance),
                                 "optimiser_message": opt.message})
 
 

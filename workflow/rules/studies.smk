@@ -23,7 +23,7 @@ checkpoint study_map_resolution:
         reynolds=lambda w: float(w.R),
         probes=[list(p) for p in probe_points(MAP_ALPHAS, MAP_BETAS, [PAPER_POINT])],
         candidates=CANDIDATES,
-        tolerance=TOLERANCE,
+        tolerance=MAPS.get("tolerance", TOLERANCE),
     resources:
         runtime=30,
         mem_mb=1000,
@@ -141,6 +141,7 @@ rule scaling_chunk:
         candidates=CANDIDATES,
         tolerance=lambda w: SCALING.get("lqr_tolerance", TOLERANCE)
         if w.loop.startswith("lqr") else TOLERANCE,
+        final_grid=lambda w: float(w.R) in map(float, SCALING["lqr_supercritical"]),
     resources:
         runtime=120,
         mem_mb=1000,
@@ -180,7 +181,7 @@ checkpoint robustness_resolution:
         design=DESIGN,
         probes=sorted({min(ROBUST_R), float(ROBUST["design_reynolds"]), max(ROBUST_R)}),
         candidates=CANDIDATES,
-        tolerance=TOLERANCE,
+        tolerance=ROBUST.get("tolerance", TOLERANCE),
         dt=ROBUST["dt"],
         t_end=ROBUST["t_end"],
         sensors=ROBUST["sensors"],
