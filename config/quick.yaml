@@ -71,7 +71,9 @@ studies:
     alpha: {start: 0.0, stop: 2.0, num: 2}
     beta: {start: 0.0, stop: 4.0, num: 3}
     r: 128.0
+    lqr_tolerance: 1.0e-2    # (set here: config.yaml's value would apply otherwise)
   robustness:
+    tolerance: 1.0e-2
     design_reynolds: 5000.0
     reynolds: {start: 2000.0, stop: 8000.0, num: 3}
     sensors: plant
