@@ -7,8 +7,9 @@
 #
 # Installs slurm-wlm and munge with apt if missing, then starts a private munged, slurmctld
 # and slurmd (own config, key, socket, ports, state under $SCRATCH; no accounting, as on many
-# small clusters), runs the quick config's model -> LQR -> short CFD chain plus two figures on
-# it with `snakemake --profile profiles/slurm`, checks the outputs and that every job went
+# small clusters), runs the quick config's model -> LQR -> short CFD chain, two figures and the
+# growth-map study (its N checkpoint, one job per map row, the merge) on it with
+# `snakemake --profile profiles/slurm`, checks the outputs and that every job went
 # through SLURM, and stops only the daemons it started. Re-runnable: each run starts clean.
 # Environment: SCRATCH (default /var/tmp/poiseuille-local-slurm), TIMEOUT (seconds, 1800).
 set -euo pipefail
@@ -22,7 +23,8 @@ CLUSTER=$SCRATCH/cluster          # slurm.conf, munge key/socket, daemon state a
 RUN=$SCRATCH/run                  # RUN/main = workflow copy, RUN/shared -> ../shared
 PIDS=$CLUSTER/pids                # "name pid" per daemon this script started
 DEFAULT_TARGETS=(results/models/N24.h5 results/synthesis/lqr_N24.h5 results/cfd/lqr_m1.h5
-                 results/figures/fig02.png results/figures/fig03.png)
+                 results/figures/fig02.png results/figures/fig03.png
+                 results/studies/growth_map.png)  # one small study: checkpoint, chunks, merge
 TARGETS=("${@:-${DEFAULT_TARGETS[@]}}")
 # Our slurm.conf lives in $CLUSTER, but it must also be the default /etc/slurm/slurm.conf:
 # the slurm-jobstep plugin removes every SLURM_* variable, SLURM_CONF included, from the
@@ -254,7 +256,7 @@ N_LOGS=$(find .snakemake/slurm_logs -name '*.log' -type f | wc -l)
 [[ $N_LOGS -eq $N_DONE ]] || die "$N_LOGS SLURM job logs for $N_DONE jobs"
 [[ ${TARGETS[*]} == "${DEFAULT_TARGETS[*]}" || ${TARGETS[*]} == all ]] || {
     say "$N_DONE SLURM jobs COMPLETED"; STATUS=PASS; exit 0; }
-for rule in model lqr cfd_run; do
+for rule in model lqr cfd_run study_map_resolution growth_map_chunk growth_map; do
     compgen -G ".snakemake/slurm_logs/rule_$rule/*/*.log" >/dev/null \
         || die "no SLURM log for rule $rule"
 done
