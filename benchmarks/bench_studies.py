@@ -1,9 +1,12 @@
 """Benchmark of the growth (open-loop) and control (LQR) maps through the workflow (issue 12).
 
     python benchmarks/bench_studies.py [--grid 32] [--cores 2] [--maps ol lqr] [--json FILE]
+                                       [--in-place]
 
 Runs the map targets of config/config.yaml (grid overridden by --grid) with Snakemake on a
-temporary copy of the workflow, so every chunk is a real job, and reports for each map: the
+temporary copy of the workflow, so every chunk is a real job (``--in-place``: in this
+checkout's results/, after removing its map outputs, so that ``make studies`` then reuses
+them; config/config.yaml's grid), and reports for each map: the
 wall time of the run (resolution check, chunks, merge), the core-seconds of the chunk jobs
 (the sum of their Snakemake benchmark times; each job runs on one core) and the points per
 core-second.  Issue 12's targets for the 32 x 32 maps on the 2-core machine: open loop
@@ -49,6 +52,16 @@ def workflow_copy(root: Path, grid: int) -> Path:
     return work
 
 
+def forget_maps(work: Path) -> None:
+    """Remove the map outputs (chunks, checkpoints, merges, their benchmarks) under work."""
+    studies, bench = work / "results" / "studies", work / "results" / "benchmarks" / "studies"
+    doomed = [*studies.glob("chunks/*_map"), *studies.glob("resolution/*_map_R*.h5"),
+              *studies.glob("growth_map.*"), *studies.glob("control_map.*"),
+              *bench.glob("*_map"), *bench.glob("resolution_*_map_R*.tsv")]
+    for path in doomed:
+        shutil.rmtree(path) if path.is_dir() else path.unlink()
+
+
 def core_seconds(work: Path, pattern: str) -> tuple[float, int]:
     """Sum of the benchmark wall times of the chunk jobs matching ``pattern``, and their count."""
     total, jobs = 0.0, 0
@@ -66,21 +79,32 @@ def main() -> None:
     parser.add_argument("--cores", type=int, default=2)
     parser.add_argument("--maps", nargs="+", choices=tuple(TARGETS), default=list(TARGETS))
     parser.add_argument("--json", type=Path, help="also write the results here")
+    parser.add_argument("--in-place", action="store_true",
+                        help="run in this checkout (its results/studies map outputs are redone)")
     args = parser.parse_args()
+    if args.in_place:
+        cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["studies"]["maps"]
+        args.grid = int(cfg["alpha"]["num"])
+        if cfg["beta"]["num"] != args.grid:
+            sys.exit("--in-place needs a square grid in config/config.yaml")
     points = args.grid**2 - 1  # alpha = beta = 0 is excluded
     report = {"grid": args.grid, "cores": args.cores, "points": points}
     with tempfile.TemporaryDirectory(prefix="bench-studies-") as tmp:
-        work = workflow_copy(Path(tmp), args.grid)
+        if args.in_place:
+            work, configfile = REPO, "config/config.yaml"
+            forget_maps(work)
+        else:
+            work, configfile = workflow_copy(Path(tmp), args.grid), "config/bench.yaml"
         for name in args.maps:
             target, pattern, limit = TARGETS[name]
             if name == "lqr" and "ol" not in args.maps:  # the control map divides by it
                 subprocess.run([str(SNAKEMAKE), TARGETS["ol"][0], "--cores", str(args.cores),
-                                "--configfile", "config/bench.yaml", "-q"], cwd=work,
+                                "--configfile", configfile, "-q"], cwd=work,
                                check=True, capture_output=True)
             start = time.perf_counter()
             result = subprocess.run(
                 [str(SNAKEMAKE), target, "--cores", str(args.cores), "--configfile",
-                 "config/bench.yaml"], cwd=work, capture_output=True, text=True)
+                 configfile], cwd=work, capture_output=True, text=True)
             wall = time.perf_counter() - start
             if result.returncode != 0:
                 sys.exit(f"{name} map failed:\n{result.stderr[-3000:]}")
