@@ -588,11 +588,11 @@ def off_design(design: Design, reynolds: float, dt: float, t_end: float,
         S = energy_factor(plant, "internal")
         theta_lqg, t_lqg = zero_estimate_bound(M, S, dt, t_end)
         if x0 is not None:
-            z0 = np.concatenate([plant.from_paper @ x0, np.zeros(plant.layout.size)])
-            states = propagate(M, z0, dt, int(round(t_end / dt)))[:, : plant.layout.size]
-            energy = np.sum(np.abs(states @ S.T) ** 2, axis=1) / np.sum(np.abs(S @ z0[
-                : plant.layout.size]) ** 2)
-            peak_E, peak_t = peak(dt * np.arange(len(energy)), energy)
+            n = plant.layout.size
+            z0 = np.concatenate([plant.from_paper @ x0, np.zeros(n)])
+            x = propagate(M, z0, dt, int(round(t_end / dt)))[:, :n]
+            energy = np.sum(np.abs(x @ S.T) ** 2, axis=1)
+            peak_E, peak_t = peak(dt * np.arange(len(energy)), energy / energy[0])
     else:
         theta_lqg = peak_E = math.inf
     return OffDesign(float(reynolds), g_lqr, theta_lqr, t_lqr, g_lqg, theta_lqg, t_lqg,

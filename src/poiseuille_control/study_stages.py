@@ -11,10 +11,12 @@ import json
 import logging
 import math
 from collections.abc import Sequence
+from dataclasses import fields
 
 import numpy as np
 
 from .artefacts import read_h5, write_h5, write_text
+from .bounds import closed_loop_bound
 from .model import FlowParameters, build_model
 from .studies import (
     EXCLUDED,
@@ -23,6 +25,7 @@ from .studies import (
     STATUS_NAMES,
     UNSTABLE,
     Design,
+    OffDesign,
     Progress,
     Resolution,
     converged_optimum,
@@ -274,8 +277,6 @@ def robustness_resolution_stage(output: str, design: dict, probes: Sequence[floa
 
 def robustness_design_stage(output: str, design: dict, N: int) -> None:
     """The paper's LQR and LQG gains at the design point, and the LQR's X_worst there."""
-    from .bounds import closed_loop_bound
-
     d = _design(**design, N=int(N))
     x_worst = closed_loop_bound(d.model, d.K_complex).x_worst
     write_h5(output, {"K_complex": d.K_complex, "L_complex": d.L_complex,
@@ -298,8 +299,7 @@ def load_design(path: str) -> tuple[Design, np.ndarray, dict]:
     return design, data["x_worst"], params
 
 
-ROBUSTNESS_FIELDS = ("lqr_growth", "lqr_theta", "lqr_t_max", "lqg_growth", "lqg_theta",
-                     "lqg_t_max", "lqg_peak", "lqg_peak_time")
+ROBUSTNESS_FIELDS = tuple(f.name for f in fields(OffDesign) if f.name != "reynolds")
 
 
 def robustness_chunk_stage(design: str, output: str, reynolds: float, dt: float, t_end: float,
