@@ -6,11 +6,13 @@
 Runs the map targets of config/config.yaml (grid overridden by --grid) with Snakemake on a
 temporary copy of the workflow, so every chunk is a real job (``--in-place``: in this
 checkout's results/, after removing its map outputs, so that ``make studies`` then reuses
-them; config/config.yaml's grid), and reports for each map: the
-wall time of the run (resolution check, chunks, merge), the core-seconds of the chunk jobs
-(the sum of their Snakemake benchmark times; each job runs on one core) and the points per
-core-second.  Issue 12's targets for the 32 x 32 maps on the 2-core machine: open loop
-<= 5 minutes wall, LQR <= 15 minutes.
+them; config/config.yaml's grid), and reports for each map: the wall time of the run
+(resolution check, chunks, merge), the CPU time of all its jobs (user + system of the
+Snakemake process tree: the core-seconds actually used, which a busy machine does not
+inflate) with the points per core-second, and the busy time of the chunk jobs (the sum of
+their Snakemake benchmark wall times; each runs on one core) with the load average.
+Issue 12's targets for the 32 x 32 maps on the 2-core machine: open loop <= 5 minutes
+wall, LQR <= 15 minutes.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -101,11 +105,15 @@ def main() -> None:
                 subprocess.run([str(SNAKEMAKE), TARGETS["ol"][0], "--cores", str(args.cores),
                                 "--configfile", configfile, "-q"], cwd=work,
                                check=True, capture_output=True)
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             result = subprocess.run(
                 [str(SNAKEMAKE), target, "--cores", str(args.cores), "--configfile",
                  configfile], cwd=work, capture_output=True, text=True)
             wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            load = os.getloadavg()[1]  # 5-minute average at the end
             if result.returncode != 0:
                 sys.exit(f"{name} map failed:\n{result.stderr[-3000:]}")
             busy, jobs = core_seconds(work, pattern)
@@ -114,19 +122,19 @@ def main() -> None:
             with resolution.open() as f:
                 check = float(next(csv.DictReader(f, delimiter="\t"))["s"])
             N = int(read_h5(work / target)[1]["N"])
-            entry = {"wall_s": wall, "chunk_core_s": busy, "chunk_jobs": jobs,
-                     "resolution_check_s": check, "N": N,
-                     "points_per_core_s": points / busy,
+            entry = {"wall_s": wall, "cpu_core_s": cpu, "points_per_core_s": points / cpu,
+                     "chunk_busy_s": busy, "chunk_jobs": jobs, "resolution_check_s": check,
+                     "N": N, "load_average_5min": load,
                      "target_wall_s": limit if args.grid == 32 else None}
             report[name] = entry
             verdict = ""
             if args.grid == 32:
                 verdict = f"  (target <= {limit:.0f} s: {'met' if wall <= limit else 'MISSED'})"
             print(f"{name:>3} map {args.grid} x {args.grid}, N = {N}: {wall:7.1f} s wall on "
-                  f"{args.cores} cores{verdict}")
-            print(f"        resolution check {check:6.1f} s; {jobs} chunk jobs, "
-                  f"{busy:7.1f} core-s: {points / busy:6.2f} points per core-second",
-                  flush=True)
+                  f"{args.cores} cores{verdict}, load average {load:.1f}")
+            print(f"        {cpu:7.1f} CPU core-s in all: {points / cpu:6.2f} points per "
+                  f"core-second; resolution check {check:.1f} s; {jobs} chunk jobs busy "
+                  f"{busy:.1f} s", flush=True)
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")
 
