@@ -15,7 +15,7 @@ CORES  ?= all
 # Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
 THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: help install test paper quick readme lint bench lock clean-results clean-venv
+.PHONY: help install test paper quick readme studies studies-quick lint bench lock clean-results clean-venv
 
 help:
 	@echo "make test           install .venv (if needed) and run the test suite"
@@ -23,6 +23,8 @@ help:
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
 	@echo "make lint           ruff check + snakemake --lint (exceptions: workflow/README.md)"
+	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
+	@echo "make studies-quick  the same at small N on coarse grids (config/quick.yaml)"
 	@echo "make bench          run benchmarks/run_all.py"
 	@echo "make lock           regenerate environment.lock from requirements.in"
 	@echo "make clean-results  remove workflow output (keeps results/README.md)"
@@ -47,6 +49,15 @@ paper: $(STAMP)
 
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+
+# The studies beyond the paper (config `studies:`), then their report.
+studies: $(STAMP)
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml \
+	  --report results/studies/report.html
+
+studies-quick: $(STAMP)
+	$(BIN)/snakemake studies --cores $(CORES) --configfile config/quick.yaml
 
 # The only step that writes a tracked file: README.md's tables, from the paper config's
 # summary (the DAG declares results/tables/summary.md and never touches README.md).

@@ -79,6 +79,37 @@ def simulate_state_feedback(
     }
 
 
+def estimator_loop_matrix(
+    model: PlantModel,
+    L_complex: NDArray,
+    K_complex: NDArray | None = None,
+    plant: PlantModel | None = None,
+) -> NDArray:
+    """System matrix of [x; x_hat] for the plant with an LQE (eq. 12) or LQG (eq. 17) loop.
+
+    The estimator runs on ``model`` (the design); the plant is ``plant`` (default: the same
+    model), measured through its own C:
+
+        dx/dt     = A_p x - B_p K x_hat
+        dx_hat/dt = L C_p x + (A - B K - L C) x_hat
+
+    K None: open loop (the plant's wall velocities stay zero).  Internal basis; the paper
+    states of ``plant`` and ``model`` must mean the same (same N).
+    """
+    plant = model if plant is None else plant
+    if plant.params.N != model.params.N:
+        raise ValueError(f"plant N = {plant.params.N} differs from design N = {model.params.N}")
+    n = model.layout.size
+    zero = np.zeros((n, n))
+    BK_plant = zero if K_complex is None else plant.feedback_internal(K_complex)
+    BK = zero if K_complex is None else model.feedback_internal(K_complex)
+    L_int = model.from_paper @ L_complex
+    return np.block([
+        [plant.A_internal, -BK_plant],
+        [L_int @ plant.C_internal, model.estimator_error(L_complex) - BK],
+    ])
+
+
 def simulate_estimator(
     model: PlantModel,
     L_complex: NDArray,
@@ -99,10 +130,7 @@ def simulate_estimator(
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
-    A = model.A_internal
-    LC = model.injection_internal(L_complex)
-    BK = np.zeros((n, n)) if K_complex is None else model.feedback_internal(K_complex)
-    M = np.block([[A, -BK], [LC, A - BK - LC]])  # eq. 17
+    M = estimator_loop_matrix(model, L_complex, K_complex)
     z_hat0 = np.zeros(n) if x_hat0 is None else model.from_paper @ x_hat0
     z0 = np.concatenate([model.from_paper @ x0, z_hat0])
     trajectory = propagate(M, z0, dt, n_steps)

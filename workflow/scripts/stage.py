@@ -1,5 +1,7 @@
 """Run one pipeline stage: named inputs, outputs and params are the stage function's arguments.
 
+``params.stage`` names a function of poiseuille_control.pipeline, or "module.function" for
+another module of the package (the studies' stages are in study_stages).
 Everything the stage prints, warns or raises goes to the rule's log; on failure the terminal
 gets one line (the error, and where the traceback is), and the job exits 1.
 """
@@ -7,10 +9,10 @@ gets one line (the error, and where the traceback is), and the job exits 1.
 import logging
 import os
 import sys
+from importlib import import_module
 
 from threadpoolctl import threadpool_limits
 
-from poiseuille_control import pipeline
 from poiseuille_control.artefacts import check_output
 from poiseuille_control.h5store import UnreadableFile
 
@@ -35,7 +37,8 @@ params = {k: v for k, v in snakemake.params.items() if k != "stage"}
 kwargs = dict(snakemake.input.items()) | dict(snakemake.output.items()) | params
 try:
     with threadpool_limits(snakemake.threads):
-        getattr(pipeline, snakemake.params.stage)(**kwargs)
+        module, _, function = snakemake.params.stage.rpartition(".")
+        getattr(import_module(f"poiseuille_control.{module or 'pipeline'}"), function)(**kwargs)
     for output in snakemake.output:
         check_output(output)
 except Exception as err:
