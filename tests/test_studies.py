@@ -258,7 +258,7 @@ def test_estimator_loop_matrix_needs_the_same_N():
 def test_lqr_fallback_solves_once_and_gives_the_same_gain():
     model = build_model(FlowParameters(0.5, 1.5, 5000.0, 20))
     full, fast = lqr(model, 128.0), lqr(model, 128.0, fallback=True)
-    assert set(full.riccati.residuals) == {"scipy", "slycot"}
+    assert list(full.riccati.residuals) == ["scipy"]  # slycot only if scipy misses the check
     assert list(fast.riccati.residuals) == ["newton"]  # the first solver passed the check
     assert fast.riccati.residual < 1e-12
     np.testing.assert_allclose(fast.K, full.K, rtol=1e-8, atol=1e-10 * np.abs(full.K).max())

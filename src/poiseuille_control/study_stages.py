@@ -15,7 +15,8 @@ from dataclasses import fields
 
 import numpy as np
 
-from .artefacts import read_h5, write_h5, write_text
+from .artefacts import read_h5, write_h5
+from .atomic import write_text
 from .bounds import closed_loop_bound
 from .model import FlowParameters, build_model
 from .studies import (
