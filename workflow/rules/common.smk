@@ -6,7 +6,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 from snakemake.utils import validate
-from poiseuille_control.plots import FIGURE_NAMES
+from poiseuille_control.plots import PAPER_FIGURES
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
@@ -111,7 +111,7 @@ CASE = config["case"]
 N_PROD = config["N"]["production"]
 LQE_KIND = config["lqe"]["process_noise"]
 LQE_KINDS = sorted({LQE_KIND, config["lqe"]["compare_with"]})
-FIGURES = list(FIGURE_NAMES)  # poiseuille_control.plots: the one figure registry
+FIGURES = list(PAPER_FIGURES)  # poiseuille_control.plots: the one figure registry
 
 
 def figure_files(names):

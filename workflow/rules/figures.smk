@@ -27,7 +27,7 @@ def figure_rule_inputs(name):
         "fig_lqe_sweep": {f"N{n}": f"{RESULTS}/synthesis/lqe_sweep_N{n}.h5"
                           for n in config["lqe"]["N_sweep"]},
     }
-    assert set(table) == set(FIGURES), "figure inputs must cover plots.FIGURE_NAMES exactly"
+    assert set(table) == set(FIGURES), "figure inputs must cover plots.PAPER_FIGURES exactly"
     return table[name]
 
 

@@ -37,8 +37,10 @@ _LOCATIONS = {
 }
 
 
-# The one list of figures: the workflow's figure rules are made from it.
+# The one list of figures: the paper's (workflow/rules/figures.smk makes a rule for each) and
+# the studies' (drawn by the studies' own rules).
 FIGURE_NAMES: tuple[str, ...] = tuple(_LOCATIONS)
+PAPER_FIGURES: tuple[str, ...] = tuple(n for n in _LOCATIONS if not n.startswith("study_"))
 
 
 class _Registry(dict):
