@@ -35,7 +35,8 @@ lqg:
 
 linsim:
   dt: 0.5
-  t_end: 1000.0
+  t_end: 2000.0              # = cfd.t_end: figures 16-19 show linear and non-linear alike
+  t_end_lqr: 4000.0          # LQR runs: the fluid transpired (figure 11) reaches its plateau
 
 modes:
   n_modes: 25

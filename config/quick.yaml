@@ -36,6 +36,7 @@ lqg:
 linsim:
   dt: 0.5
   t_end: 600.0
+  t_end_lqr: 4000.0          # figure 11 reaches its plateau (cheap at small N)
 
 modes:
   n_modes: 10

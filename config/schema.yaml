@@ -96,10 +96,11 @@ properties:
   linsim:
     type: object
     additionalProperties: false
-    required: [dt, t_end]
+    required: [dt, t_end, t_end_lqr]
     properties:
       dt: {$ref: "#/definitions/positive"}
       t_end: {$ref: "#/definitions/positive"}
+      t_end_lqr: {$ref: "#/definitions/positive"}   # the LQR runs: figure 11's plateau
   modes:
     type: object
     additionalProperties: false

@@ -12,6 +12,7 @@ from poiseuille_control.linsim import (
     simulate_estimator,
     simulate_open_loop,
     simulate_state_feedback,
+    transpired_summary,
 )
 from poiseuille_control.synthesis import lqe, lqr
 
@@ -41,7 +42,8 @@ def lqr_run():
     m = paper_model(30)
     reg = lqr(m, 128.0)
     b = closed_loop_bound(m, reg.K_complex)
-    return m, reg, b, simulate_state_feedback(m, reg.K_complex, b.x_worst, 0.5, 1000.0)
+    # long enough for the fluid transpired (figure 11) to reach its plateau
+    return m, reg, b, simulate_state_feedback(m, reg.K_complex, b.x_worst, 0.5, 4000.0)
 
 
 def test_state_feedback_simulation(lqr_run, published):
@@ -62,9 +64,17 @@ def test_state_feedback_simulation(lqr_run, published):
 
 
 def test_fluid_transpired_against_the_paper(lqr_run, published):
-    """Fig. 11: the paper's peak is about 515 half-heights; measured 477 (-7 %), see README."""
-    peak_depth = np.abs(lqr_run[3]["transpired"][:, 0]).max()
-    assert peak_depth == pytest.approx(published["text"]["lqr_fluid_transpired_peak"], rel=0.1)
+    """Fig. 11: the depth rises to a non-zero plateau (the wall velocity decays with the
+    slowest closed-loop mode) of about 516 half-heights; the paper's peak is about 515.
+    At t = 1000, where the run used to stop, it is still rising (477)."""
+    sim = lqr_run[3]
+    summary = transpired_summary(sim["t"], sim["transpired"][:, 0])
+    assert abs(summary["transpired_change_last_tenth"]) < 1e-3  # a plateau, not a rise
+    assert summary["final_transpired"] == pytest.approx(summary["peak_transpired"], rel=1e-3)
+    paper = published["text"]["lqr_fluid_transpired_peak"]
+    assert summary["peak_transpired"] == pytest.approx(paper, rel=0.01)
+    early = transpired_summary(sim["t"][:2001], sim["transpired"][:2001, 0])
+    assert early["transpired_change_last_tenth"] > 0.01  # t <= 1000: still rising
 
 
 @pytest.mark.parametrize("with_regulator", [False, True], ids=["open-loop", "lqg"])

@@ -254,6 +254,8 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
     ("cfd.convergence.t_end", 0.05, "cfd.dt: 0.1 must be smaller than cfd.convergence.t_end"),
     ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
+    ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
+    ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
     ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
     ("cfd.convergence.t_end", 200.0,
      "cfd.convergence.t_end: 200 is shorter than cfd.table_window = 300"),

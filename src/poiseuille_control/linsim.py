@@ -111,6 +111,23 @@ def simulate_estimator(
     }
 
 
+def transpired_summary(times: NDArray, depth: NDArray) -> dict[str, float]:
+    """Figure 11 and the text table: the largest |depth| of the fluid transpired (the paper's
+    "peaks at around 515"), when it occurs, the final |depth|, and the change of |depth| over
+    the last tenth of the run relative to the largest (about 0 at a plateau, negative after
+    a peak, positive while still rising: then the run is too short to compare)."""
+    magnitude = np.abs(np.asarray(depth))
+    i = int(np.argmax(magnitude))
+    last_tenth = int(np.searchsorted(times, 0.9 * times[-1]))
+    return {
+        "peak_transpired": float(magnitude[i]),
+        "peak_time_transpired": float(times[i]),
+        "final_transpired": float(magnitude[-1]),
+        "transpired_change_last_tenth": float((magnitude[-1] - magnitude[last_tenth])
+                                              / magnitude[i]),
+    }
+
+
 def peak_index(times: NDArray, values: NDArray, window: float = math.inf) -> int:
     """Index of the largest finite value with t < window (-1 if there is none)."""
     mask = (np.asarray(times) < window) & np.isfinite(values)

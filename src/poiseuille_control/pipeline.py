@@ -21,7 +21,13 @@ from .cfd import make_grid, run_simulation
 from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
 from .energy import energy_factor, reference_energy
 from .h5store import MARK
-from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
+from .linsim import (
+    peak,
+    simulate_estimator,
+    simulate_open_loop,
+    simulate_state_feedback,
+    transpired_summary,
+)
 from .model import FlowParameters, build_model
 from .modes import modal_analysis
 from .readings import reading_rows, readings_csv, readings_markdown
@@ -154,10 +160,11 @@ def linsim_lqr_stage(model_path: str, lqr_path: str, bound_path: str, output: st
     K = read_h5(lqr_path)[0]["K_complex"]
     x0 = read_h5(bound_path)[0]["x_worst"]
     result = simulate_state_feedback(model, K, x0, dt, t_end)
+    # figure 11 against the paper's peak: the run is long enough (linsim.t_end_lqr) for the
+    # upper wall's depth to reach its peak or plateau, which the summary says
     extra = _peak_datasets(result, ["E"]) | {
         "peak_wall_velocity": np.abs(result["wall_velocity"][:, 0]).max(),
-        "peak_transpired": np.abs(result["transpired"][:, 0]).max(),
-    }
+    } | transpired_summary(result["t"], result["transpired"][:, 0])
     write_h5(output, result | extra, {"N": model.params.N, "dt": dt, "t_end": t_end})
 
 

@@ -179,6 +179,11 @@ def text_values(artefacts: Mapping[str, str], window: float, s: float | None = N
         else math.nan
     run = load("cfd_ol_m5625")
     values["nonlinear_text.lqg_5625_ol_reference_peak"] = peak(run["t"], run["E_mesh"], window)[0]
+    # figure 11: was the LQR run long enough for its largest depth to be a peak or plateau?
+    values["extra.lqr_fluid_transpired_final"] = float(lqr_sim["final_transpired"])
+    values["extra.lqr_fluid_transpired_peak_time"] = float(lqr_sim["peak_time_transpired"])
+    values["extra.lqr_fluid_transpired_change_last_tenth"] = float(
+        lqr_sim["transpired_change_last_tenth"])
     lqe_data = load("lqe")
     values["extra.theta_error"] = float(lqe_data["theta_error"])
     values["extra.t_error"] = float(lqe_data["t_error"])

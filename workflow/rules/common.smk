@@ -65,6 +65,7 @@ def check_times(cfg: dict) -> None:
     """
     linsim, cfd = cfg["linsim"], cfg["cfd"]
     runs = (("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
+            ("linsim.dt", linsim["dt"], "linsim.t_end_lqr", linsim["t_end_lqr"]),
             ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
             ("cfd.dt", cfd["dt"], "cfd.convergence.t_end", cfd["convergence"]["t_end"]))
     for dt_key, dt, end_key, t_end in runs:
@@ -73,6 +74,9 @@ def check_times(cfg: dict) -> None:
         steps = t_end / dt
         if abs(steps - round(steps)) > 1e-9 * steps:
             refuse(end_key, f"{t_end:g} is not a whole number of time steps {dt_key} = {dt:g}")
+    if linsim["t_end_lqr"] < linsim["t_end"]:
+        refuse("linsim.t_end_lqr", f"{linsim['t_end_lqr']:g} is shorter than linsim.t_end = "
+                                   f"{linsim['t_end']:g} (it lengthens the LQR runs only)")
     window = cfd["table_window"]
     for end_key, t_end in (("cfd.t_end", cfd["t_end"]),
                            ("cfd.convergence.t_end", cfd["convergence"]["t_end"])):

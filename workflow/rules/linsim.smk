@@ -33,7 +33,7 @@ rule linsim_lqr:
     params:
         stage="linsim_lqr_stage",
         dt=config["linsim"]["dt"],
-        t_end=config["linsim"]["t_end"],
+        t_end=config["linsim"]["t_end_lqr"],  # figure 11: to the plateau
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes

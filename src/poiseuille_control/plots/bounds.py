@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 
-from .common import plt, save, titled_figure
+from .common import convergence_axes, plt, save, title_and_note, titled_figure
 
 
 def _by_N(data: dict) -> list[tuple[int, dict]]:
@@ -14,14 +14,14 @@ def _by_N(data: dict) -> list[tuple[int, dict]]:
 
 
 def figure1(data: dict, stem) -> None:
-    """theta_LQR vs r for several N; ``data`` maps names to lqr_sweep artefacts."""
-    fig, (ax,) = titled_figure("fig01")
-    for N, d in _by_N(data):
-        ax.loglog(d["r"], d["theta"], "o-", ms=4, label=f"N = {N}")
-    ax.set_xlabel("control weight r")
-    ax.set_ylabel("diachronic transient energy bound θ")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    """theta_LQR vs r for several N, and the differences from the largest N (section 6.1:
+    "convergence ... has occurred by N = 30"); ``data`` maps names to lqr_sweep artefacts."""
+    fig, (top, bottom) = titled_figure("fig01", nrows=2, figsize=(8.0, 8.0),
+                                       height_ratios=(3, 2))
+    convergence_axes(top, bottom, {N: (d["r"], d["theta"]) for N, d in _by_N(data)},
+                     r"$|\theta_N - \theta_{N_{ref}}|$", loglog=True)
+    top.set_ylabel(r"diachronic transient energy bound $\theta$")
+    bottom.set_xlabel("control weight $r$")
     save(fig, stem)
 
 
@@ -29,13 +29,15 @@ def figure2(data: dict, stem) -> None:
     """epsilon(t) with the Frobenius upper and lower bounds; ``data['bound']``."""
     d = data["bound"]
     fig, (ax,) = titled_figure("fig02", N=int(d["attrs"]["N"]))
-    ax.semilogy(d["t"], d["frobenius_upper"], "--", label="‖Φ(t)‖²_F (upper bound)")
-    ax.semilogy(d["t"], d["epsilon"], "-", lw=2, label="ε(t) = σ̄²(Φ(t))")
-    ax.semilogy(d["t"], d["frobenius_lower"], ":", label="‖Φ(t)‖²_F / n (lower bound)")
+    ax.semilogy(d["t"], d["frobenius_upper"], "--", label=r"$\|\Phi(t)\|_F^2$ (upper bound)")
+    ax.semilogy(d["t"], d["epsilon"], "-", lw=2,
+                label=r"$\epsilon(t) = \bar{\sigma}^2(\Phi(t))$")
+    ax.semilogy(d["t"], d["frobenius_lower"], ":",
+                label=r"$\|\Phi(t)\|_F^2 / n$ (lower bound)")
     ax.plot([float(d["t_max"])], [float(d["theta"])], "k*", ms=10,
-            label=f"θ = {float(d['theta']):.2f} at t = {float(d['t_max']):.2f}")
-    ax.set_xlabel("t")
-    ax.set_ylabel("synchronic transient energy bound ε")
+            label=rf"$\theta$ = {float(d['theta']):.2f} at $t$ = {float(d['t_max']):.2f}")
+    ax.set_xlabel("$t$")
+    ax.set_ylabel(r"synchronic transient energy bound $\epsilon$")
     ax.set_ylim(bottom=max(np.min(d["frobenius_lower"]) * 0.5, 1e-3))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
@@ -45,13 +47,11 @@ def figure2(data: dict, stem) -> None:
 def figure_lqe_sweep(data: dict, stem) -> None:
     """Beyond the paper: theta_Est under both definitions and the slowest estimator pole
     against s, several N (section 6.2 picks s = 2^-6 as "close to the lowest" theta_Est)."""
-    fig, axes = plt.subplots(3, 1, figsize=(8.0, 10.0), sharex=True)
-    fig.suptitle("LQE from X_worst with zero initial estimates, against s:\n"
-                 r"$\theta_{Est}$ as peak $E_{est}$ (adopted), as peak $E_{error}$ (§5.1), "
-                 "and the slowest estimator pole", fontsize=10)
+    fig, axes = plt.subplots(3, 1, figsize=(8.0, 10.5), sharex=True)
+    title_and_note(fig, "fig_lqe_sweep")
     for N, d in _by_N(data):
         for kind, style in zip(json.loads(d["attrs"]["kinds"]), ("-", "--"), strict=False):
-            label = f"{kind}, N = {N}"
+            label = f"{kind}, $N$ = {N}"
             axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3, label=label)
             axes[1].loglog(d["s"], d[f"{kind}/theta_error"], style, marker="o", ms=3,
                            label=label)

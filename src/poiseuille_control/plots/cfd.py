@@ -4,31 +4,46 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import save, titled_figure
+from .common import common_time_range, fit_log_ylim, save, titled_figure
 
 
 def _nonlinear_vs_linear(name: str, data: dict, stem, states: bool = False) -> None:
+    """Both simulations on the time range both cover (the linear run is scaled to the
+    non-linear run's initial energy)."""
     run, linear = data["run"], data["linear"]
+    unstable = str(run["attrs"].get("status")) == "unstable"
+    # an unstable run stops early: the linear curve still runs to the planned common end
+    t_end = (float(linear["t"][-1]) if unstable
+             else common_time_range(run["t"], linear["t"]))
+    nl, lin = run["t"] <= t_end, linear["t"] <= t_end
     E_start = float(run["E_mesh"][0])
     fig, (ax,) = titled_figure(name)
-    ax.plot(run["t"], run["E_mesh"], "k", lw=2, label="non-linear E (mesh integration, eq. 9)")
-    ax.plot(linear["t"], E_start * linear["E"], "C0--", label="linear simulation E")
+    curves = {"non-linear $E$ (mesh integration, eq. 9)": (run["t"], run["E_mesh"], nl,
+                                                         {"color": "k", "lw": 2}),
+              "linear simulation $E$": (linear["t"], E_start * linear["E"], lin,
+                                        {"color": "C0", "ls": "--"})}
     if states and "E_states" in run:
-        ax.plot(run["t"], run["E_states"], "C2:", label="non-linear XᵀQX (projected states)")
+        curves[r"non-linear state-projected $\mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19)"] = (
+            run["t"], run["E_states"], nl, {"color": "C2", "ls": ":", "lw": 1.8})
     if "E_est" in run:
-        ax.plot(run["t"], run["E_est"], "C3", label="non-linear estimated E_est")
+        curves["non-linear estimated $E_{est}$"] = (run["t"], run["E_est"], nl,
+                                                    {"color": "C3"})
     if "E_est" in linear:
-        ax.plot(linear["t"], E_start * linear["E_est"], "C1--", label="linear estimated E_est")
-    if str(run["attrs"].get("status")) == "unstable":
+        curves["linear estimated $E_{est}$"] = (linear["t"], E_start * linear["E_est"], lin,
+                                                {"color": "C1", "ls": "--"})
+    for label, (t, E, keep, style) in curves.items():
+        ax.plot(t[keep], E[keep], label=label, **style)
+    if unstable:
         ax.axvline(float(run["t"][-1]), color="0.4", ls=":", lw=1,
-                   label="unstable: run stopped")
-    ax.set_yscale("log")
-    finite = run["E_mesh"][np.isfinite(run["E_mesh"])]
-    ax.set_ylim(bottom=max(finite.min() * 0.1, 1e-14))
-    ax.set_xlabel("t")
-    ax.set_ylabel("transient energy E")
+                   label="unstable: non-linear run stopped")
+    # the mesh energy sets the range; estimates rise into it from zero
+    floor = np.nanmin(run["E_mesh"][nl])
+    fit_log_ylim(ax, [E[keep][E[keep] >= floor / 10] for _, E, keep, _ in curves.values()])
+    ax.set_xlim(0.0, t_end)
+    ax.set_xlabel("$t$")
+    ax.set_ylabel("transient energy $E$")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)  # off the data
     save(fig, stem)
 
 

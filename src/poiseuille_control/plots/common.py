@@ -1,74 +1,286 @@
-"""Shared figure plumbing: Agg backend, paper-caption titles, PNG + PDF output."""
+"""Shared figure plumbing: Agg backend, captions and notes, PNG + PDF output, and the
+panels several figures share (convergence in N, log axes fitted to the data).
+
+Captions and notes are written once here, in matplotlib mathtext; the Snakemake report's
+captions (workflow/report/figNN.rst) are generated from them by :func:`report_caption`
+(``python -m poiseuille_control.plots.common workflow/report``), and a test checks that the
+files are current.
+"""
 
 from __future__ import annotations
 
 import os
+import re
+import sys
 import textwrap
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from numpy.typing import NDArray
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..atomic import atomic_path  # noqa: E402
 
+_WORST = r"$\mathbf{X}_{worst}$"
 CAPTIONS = {
-    "fig01": "LQR Diachronic Transient Energy Bound θ vs Control Weight r, for Different "
-             "Discretisations N",
-    "fig02": "Open-Loop Synchronic Transient Energy Bound ε vs t, N = {N}",
-    "fig03": "Open-Loop Bar Chart of Mode Pair Dot Products, N = {N}",
+    "fig01": r"LQR Diachronic Transient Energy Bound $\theta$ vs Control Weight $r$, for "
+             r"Different Discretisations $N$",
+    "fig02": r"Open-Loop Synchronic Transient Energy Bound $\epsilon$ vs $t$, $N$ = {N}",
+    "fig03": "Open-Loop Bar Chart of Mode Pair Dot Products, $N$ = {N}",
     "fig04": "Open-Loop: Upper Plot - Vorticity Eigenvectors, Lower Plot - Dot Product of "
-             "Consecutive X̃ Eigenvectors, N = {N}",
+             r"Consecutive $\tilde{\mathbf{X}}$ Eigenvectors, $N$ = {N}",
     "fig05": "LQR: Upper Plot - Vorticity Eigenvectors, Lower Plot - Dot Product of "
-             "Consecutive X̃ Eigenvectors, N = {N}",
-    "fig06": "Open-Loop Upper Bound on Mode Pair Energy Growth E_pair,bound, N = {N}",
-    "fig07": "LQR Upper Bound on Mode Pair Energy Growth E_pair,bound, N = {N}",
-    "fig08": "Open-Loop Transient Energy E vs t, for Various Discretisations N, from initial "
-             "conditions X_worst scaled to E = 1",
-    "fig09": "LQR Upper Wall Control U(1) vs t, from initial conditions X_worst scaled to "
-             "E = 1, N = {N}",
-    "fig10": "LQR Wall Velocity Coefficient, ṽ(y = 1) vs t, from initial conditions X_worst "
-             "scaled to E = 1, N = {N}",
-    "fig11": "LQR Fluid Depth Transpired on Upper Wall vs t, from initial conditions X_worst "
-             "scaled to E = 1, N = {N}",
-    "fig12": "LQR Transient Energy E vs t, for Various Discretisations N, from initial "
-             "conditions X_worst scaled to E = 1",
-    "fig13": "LQE Transient Energy E vs t, from initial conditions X_worst scaled to E = 1, "
-             "N = {N}",
-    "fig14": "LQE Transient Energy E vs t, for Several Discretisations N, from initial "
-             "conditions X_worst scaled to E = 1",
-    "fig15": "LQG E vs t, from initial conditions X_worst scaled to E = 1, N = {N}",
-    "fig16": "Open-Loop Transient Energy E vs Time t, from initial conditions X_Worst scaled "
-             "to Energy 10^4 E_0",
-    "fig17": "LQR Transient Energy E vs Time t, from initial conditions X_Worst scaled to "
-             "Energy 10^4 E_0",
-    "fig18": "LQG Transient Energy E vs Time t, from initial conditions X_Worst scaled to "
-             "Energy 10^4 E_0",
-    "fig19": "LQG Transient Energy E vs Time t, from initial conditions X_Worst scaled to "
-             "Energy 5625 E_0",
+             r"Consecutive $\tilde{\mathbf{X}}$ Eigenvectors, $N$ = {N}",
+    "fig06": "Open-Loop Upper Bound on Mode Pair Energy Growth $E_{pair,bound}$, $N$ = {N}",
+    "fig07": "LQR Upper Bound on Mode Pair Energy Growth $E_{pair,bound}$, $N$ = {N}",
+    "fig08": "Open-Loop Transient Energy $E$ vs $t$, for Various Discretisations $N$, from "
+             f"initial conditions {_WORST} scaled to $E$ = 1",
+    "fig09": f"LQR Upper Wall Control $U(1)$ vs $t$, from initial conditions {_WORST} scaled "
+             "to $E$ = 1, $N$ = {N}",
+    "fig10": r"LQR Wall Velocity Coefficient, $\tilde{v}(y=1)$ vs $t$, from initial "
+             f"conditions {_WORST} scaled to $E$ = 1, $N$ = {{N}}",
+    "fig11": f"LQR Fluid Depth Transpired on Upper Wall vs $t$, from initial conditions "
+             f"{_WORST} scaled to $E$ = 1, $N$ = {{N}}",
+    "fig12": "LQR Transient Energy $E$ vs $t$, for Various Discretisations $N$, from initial "
+             f"conditions {_WORST} scaled to $E$ = 1",
+    "fig13": f"LQE Transient Energy $E$ vs $t$, from initial conditions {_WORST} scaled to "
+             "$E$ = 1, $N$ = {N}",
+    "fig14": "LQE Transient Energy $E$ vs $t$, for Several Discretisations $N$, from initial "
+             f"conditions {_WORST} scaled to $E$ = 1",
+    "fig15": f"LQG $E$ vs $t$, from initial conditions {_WORST} scaled to $E$ = 1, $N$ = {{N}}",
+    "fig16": r"Open-Loop Transient Energy $E$ vs Time $t$, from initial conditions "
+             r"$\mathbf{X}_{Worst}$ scaled to Energy $10^4\,E_0$",
+    "fig17": r"LQR Transient Energy $E$ vs Time $t$, from initial conditions "
+             r"$\mathbf{X}_{Worst}$ scaled to Energy $10^4\,E_0$",
+    "fig18": r"LQG Transient Energy $E$ vs Time $t$, from initial conditions "
+             r"$\mathbf{X}_{Worst}$ scaled to Energy $10^4\,E_0$",
+    "fig19": r"LQG Transient Energy $E$ vs Time $t$, from initial conditions "
+             r"$\mathbf{X}_{Worst}$ scaled to Energy $5625\,E_0$",
+    "fig_lqe_sweep": r"Beyond the paper (section 6.2): LQE from $\mathbf{X}_{worst}$ with zero "
+                     r"initial estimates against the measurement noise weight $s$: "
+                     r"$\theta_{Est}$ under both definitions and the slowest estimator pole, "
+                     r"for several $N$",
 }
+
+# What each curve is: the reading or definition it uses (issue 10 item 5).  Shared phrases:
+_CONVERGENCE = (r"Lower panel: $|E_N - E_{N_{ref}}|$ against the largest $N$ shown "
+                r"($N_{ref}$), so convergence in $N$ (or its absence) is visible; gaps are "
+                "agreement to round-off.")
+_TUNED_OUTER = (r"tuned-outer: the paper's 'tuned' estimator, process noise $W$ of eq. 16 "
+                r"read literally as the outer product $(1-y_{k_1}^2)(1-y_{k_2}^2)$ within "
+                r"the $\tilde{v}$ and $\tilde{\eta}$ blocks (plus $10^{-3}$ on the wall "
+                r"velocities); uniform: $W = I$ (Bewley & Liu).")
+_ESTIMATE = (r"$E$: plant energy $\mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19); $E_{est}$: "
+             r"energy of the estimate $\hat{\mathbf{X}}$ (eq. 28), from zero initial "
+             r"estimates; its peak is the adopted $\theta_{Est}$ (the error energy "
+             r"$E_{error}$ of section 5.1 is the other definition, Table 2).")
+_MODE_ORDER = (r"Modes are numbered by decreasing $\mathrm{Re}(\lambda)$ of the complex model "
+               "(mode 1 the least stable), one per eigenvalue.")
+_MODE_NUMBERS = (_MODE_ORDER + " The paper's real-valued "
+                 "state space doubles every eigenvalue of this $\\alpha = 0$ case, so its "
+                 "mode $2k-1$ and $2k$ are both our mode $k$ (which of the two carries a "
+                 "pair is LAPACK's arbitrary choice of basis). The annotations give each "
+                 "pair in both numberings.")
+_NONLINEAR = (r"Non-linear: finite-volume solver, energy by mesh integration (eq. 9). "
+              r"Linear: the spectral model's simulation scaled to the same $E(0)$, shown on "
+              "the time range both cover.")
+_STATE_PROJECTED = (r"State-projected $\mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19): the energy "
+                    r"of the model state fitted (least squares) to the mesh field's "
+                    r"$\beta$ Fourier component, the state the LQR feedback uses; it misses "
+                    "the energy in other spanwise wavenumbers (section 6.7).")
+_NL_ESTIMATE = (r"$E_{est}$: estimate of the linear estimator driven by the mesh's wall "
+                "shear; " + _TUNED_OUTER)
+NOTES = {
+    "fig01": r"$\theta$ from the eigensystem of eq. 26 for the LQR loop of each $r$. "
+             + _CONVERGENCE.replace("E_N - E_{N_{ref}}", r"\theta_N - \theta_{N_{ref}}"),
+    "fig02": r"$\epsilon(t) = \|\Phi(t)\|_2^2$ with the Frobenius bounds "
+             r"$\|\Phi\|_F^2 / n \leq \epsilon \leq \|\Phi\|_F^2$ (section 6.3).",
+    "fig03": r"$|\psi_i \cdot \psi_j|$ (eq. 36) of unit eigenvectors in $\tilde{\mathbf{X}}$ "
+             "coordinates, log colour scale; the right panel lists the largest "
+             "off-diagonal pairs. " + _MODE_NUMBERS,
+    "fig04": r"Real part of $\tilde{\eta}$ of unit-energy eigenvectors, phase chosen to "
+             r"make $\tilde{\eta}$ real. " + _MODE_ORDER,
+    "fig05": r"Real part of $\tilde{\eta}$ of unit-energy eigenvectors of $A - BK$, phase "
+             r"chosen to make $\tilde{\eta}$ real. " + _MODE_ORDER,
+    "fig06": r"$E_{pair,bound}$ of the ordered pair $(i, j)$ from $\mathbf{X}_{worst}$: the "
+             "single term of the double sum of eq. 37 (section 5.1), log colour scale; the "
+             "paper names (4, 5) as the only significant open-loop pair. " + _MODE_NUMBERS
+             + " Under the doubling the paper's (4, 5) is our (2, 3); read as complex numbers "
+               "it is our (4, 5).",
+    "fig07": r"$E_{pair,bound}$ of the ordered pair $(i, j)$ of the LQR loop from its "
+             r"$\mathbf{X}_{worst}$ (single term of eq. 37), log colour scale; the paper "
+             "names (1, 5) and (1, 4) as the largest. " + _MODE_NUMBERS
+             + " Under the doubling the paper's (1, 4) and (1, 5) are our (1, 2) and (1, 3); "
+               "read as complex numbers they are our (1, 4) and (1, 5). Its open-loop (4, 5) "
+               "is our (2, 3) under the doubling (figure 6).",
+    "fig08": r"$E = \mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19) by exact propagation. "
+             + _CONVERGENCE,
+    "fig09": r"Control $U(1) = d\tilde{v}(y=1)/dt$ of $u = -K\mathbf{X}$ (eq. 8), complex "
+             "Fourier coefficient.",
+    "fig10": r"$\tilde{v}(y=1)$, the time integral of the control.",
+    "fig11": r"Time integral of $\tilde{v}(y=1)$; the LQR linear simulation runs longer "
+             "than the others so that the peak or plateau is reached. The marker "
+             r"is the largest $|\cdot|$ (the value the text table compares with the "
+             "paper's peak); the final value is given beside it.",
+    "fig12": r"$E$ of the LQR loop (eq. 19) by exact propagation. " + _CONVERGENCE,
+    "fig13": _ESTIMATE + " " + _TUNED_OUTER,
+    "fig14": r"$E_{est}$ (eq. 28) of the configured estimator, from zero initial "
+             "estimates. " + _CONVERGENCE.replace("E_N - E_{N_{ref}}",
+                                                  r"E_{est,N} - E_{est,N_{ref}}")
+             + " " + _TUNED_OUTER,
+    "fig15": _ESTIMATE + r" LQG: $u = -K\hat{\mathbf{X}}$ (eq. 17).",
+    "fig16": _NONLINEAR + " " + _NL_ESTIMATE,
+    "fig17": _NONLINEAR + " " + _STATE_PROJECTED,
+    "fig18": _NONLINEAR + " " + _NL_ESTIMATE,
+    "fig19": _NONLINEAR + " " + _NL_ESTIMATE,
+    "fig_lqe_sweep": r"$\max_t E_{est}$: the adopted $\theta_{Est}$ (estimated energy); "
+                     r"$\max_t E_{error}$: the error energy of section 5.1. The dotted "
+                     r"line is the paper's $s = 2^{-6}$. " + _TUNED_OUTER,
+}
+
+# The report's captions add the configuration the curves were made with (Snakemake jinja).
+_CONFIG = "{{{{ snakemake.config{} }}}}"
+_REPORT_READINGS = {
+    "model": "Model: " + _CONFIG.format("['discretisation']") + " discretisation.",
+    "estimator": ("Estimator: " + _CONFIG.format("['lqe']['process_noise']")
+                  + " process noise, s = " + _CONFIG.format("['lqe']['s']") + ", measuring "
+                  + _CONFIG.format("['outputs']") + " wall shear (stresses: "
+                  + _CONFIG.format("['shear_stress']") + ")."),
+}
+_READINGS_OF = {name: ("model",) for name in CAPTIONS} | {
+    name: ("model", "estimator")
+    for name in ("fig13", "fig14", "fig15", "fig16", "fig18", "fig19", "fig_lqe_sweep")}
+
+NOTE_FONTSIZE = 7.5
+ROUND_OFF = 64 * np.finfo(float).eps  # relative differences below this are agreement
+_MATH = re.compile(r"\$[^$]*\$")
 
 
 def caption(name: str, **fields) -> str:
-    """The paper's caption of figure ``name`` ('fig08'), with N etc. filled in."""
-    return f"Figure {int(name[3:])}. " + CAPTIONS[name].format(**fields)
+    """The paper's caption of figure ``name`` ('fig08'), with {N} etc. filled in."""
+    text = CAPTIONS[name]
+    for key, value in fields.items():
+        text = text.replace(f"{{{key}}}", str(value))
+    return text if name == "fig_lqe_sweep" else f"Figure {int(name[3:])}. {text}"
 
 
-def titled_figure(name: str, nrows: int = 1, figsize=(8.0, 5.5), **fields):
-    """A figure whose title is the paper's caption, wrapped to the figure width."""
-    fig, axes = plt.subplots(nrows, 1, figsize=figsize, squeeze=False)
-    fig.suptitle("\n".join(textwrap.wrap(caption(name, **fields), 90)), fontsize=10)
+def wrap(text: str, width: int) -> str:
+    """``textwrap`` that never breaks inside $...$ (a broken mathtext string fails)."""
+    protected = _MATH.sub(lambda m: m.group(0).replace(" ", "\0"), text)
+    lines = textwrap.wrap(protected, width, break_long_words=False, break_on_hyphens=False)
+    return "\n".join(lines).replace("\0", " ")
+
+
+def titled_figure(name: str, nrows: int = 1, figsize=(8.0, 5.5), height_ratios=None,
+                  **fields):
+    """A figure titled with the paper's caption and footed with the notes of ``name``."""
+    fig, axes = plt.subplots(nrows, 1, figsize=figsize, squeeze=False,
+                             gridspec_kw={"height_ratios": height_ratios})
+    title_and_note(fig, name, **fields)
     return fig, axes[:, 0]
+
+
+def title_and_note(fig, name: str, **fields) -> None:
+    """Caption as the title, the notes as small text under the axes (see :func:`save`)."""
+    # characters per line from the figure width and an average glyph width (~0.55 em;
+    # mathtext source is longer than what it draws, hence a little more for the notes)
+    width_points = fig.get_figwidth() * 72
+    fig.suptitle(wrap(caption(name, **fields), int(width_points / (10 * 0.58))), fontsize=10)
+    note = wrap(NOTES[name], int(width_points / (NOTE_FONTSIZE * 0.5)))
+    fig.text(0.01, 0.005, note, fontsize=NOTE_FONTSIZE, va="bottom", ha="left",
+             color="0.25")
+    fig._note_lines = note.count("\n") + 1  # read by save() to keep the axes clear of it
 
 
 def save(fig, stem: str | os.PathLike) -> None:
     """Write ``stem``.png and ``stem``.pdf (atomically) and close the figure."""
     stem = Path(stem)
-    fig.tight_layout()
+    lines = getattr(fig, "_note_lines", 0)
+    bottom = (lines * NOTE_FONTSIZE * 1.45 + 6) / (fig.get_figheight() * 72) if lines else 0
+    fig.tight_layout(rect=(0, bottom, 1, 1))
     try:
         for ext in ("png", "pdf"):
             with atomic_path(stem.with_suffix(f".{ext}")) as tmp:
                 fig.savefig(tmp, dpi=120, format=ext)
     finally:
         plt.close(fig)
+
+
+def fit_log_ylim(ax, curves: Sequence[NDArray], margin: float = 1.6) -> None:
+    """Log y limits spanning the positive values of ``curves`` (no empty decades)."""
+    values = np.concatenate([np.ravel(c) for c in curves])
+    values = values[np.isfinite(values) & (values > 0)]
+    if values.size:
+        ax.set_yscale("log")
+        ax.set_ylim(values.min() / margin, values.max() * margin)
+
+
+def convergence_axes(top, bottom, curves: dict[int, tuple[NDArray, NDArray]],
+                     difference_label: str, loglog: bool = False) -> None:
+    """Curves y_N(x) for several N (upper axes) and |y_N - y_ref| (lower, log axis).
+
+    ``curves`` maps N to (x, y); the reference is the largest N, and the others are
+    interpolated onto its x where they overlap (linearly in log x for ``loglog``).
+    """
+    Ns = sorted(curves)
+    ref = Ns[-1]
+    x_ref, y_ref = (np.asarray(a, dtype=float) for a in curves[ref])
+    styles = ("-", "--", "-.", ":")
+    differences = []
+    for k, N in enumerate(Ns):
+        x, y = (np.asarray(a, dtype=float) for a in curves[N])
+        style = {"ls": styles[k % len(styles)], "color": f"C{k}", "lw": 1.6,
+                 "marker": "o" if len(x) < 50 else None, "ms": 4}  # sweeps: show the points
+        (top.loglog if loglog else top.plot)(x, y, label=f"$N$ = {N}", **style)
+        if N == ref:
+            continue
+        inside = (x_ref >= x.min()) & (x_ref <= x.max())
+        coord = np.log if loglog else np.asarray
+        y_on_ref = np.interp(coord(x_ref[inside]), coord(x), y)
+        diff = np.abs(y_on_ref - y_ref[inside])
+        # agreement to round-off (e.g. both start from E(0) = 1) has no place on a log axis
+        diff[diff <= ROUND_OFF * np.abs(y_ref[inside])] = np.nan
+        differences.append(diff)
+        bottom.plot(x_ref[inside], diff, label=f"$N$ = {N} vs {ref}", **style)
+    bottom.set_yscale("log")
+    if loglog:
+        bottom.set_xscale("log")
+    fit_log_ylim(bottom, differences)
+    bottom.set_ylabel(difference_label.replace("N_{ref}", str(ref)))
+    for ax in (top, bottom):
+        ax.grid(True, which="both", alpha=0.3)
+    top.legend(fontsize=8)
+    if differences:
+        bottom.legend(fontsize=8)
+
+
+def common_time_range(*times: NDArray) -> float:
+    """The last time every series reaches (linear and non-linear curves share it)."""
+    return min(float(np.max(t)) for t in times)
+
+
+def report_caption(name: str) -> str:
+    """reStructuredText of the report caption of ``name`` (workflow/report/NAME.rst)."""
+
+    def rst(text: str) -> str:
+        return _MATH.sub(lambda m: f":math:`{m.group(0)[1:-1]}`", text)
+
+    title = caption(name, N=_CONFIG.format("['N']['production']"))
+    readings = " ".join(_REPORT_READINGS[k] for k in _READINGS_OF[name])
+    return (f"{rst(title)}\n\n{rst(NOTES[name])}\n\n{readings}\n\n"
+            "Paper: McKernan, Whidborne & Papadakis (2007).\n")
+
+
+def write_report_captions(folder: str | os.PathLike) -> None:
+    """Regenerate workflow/report/figNN.rst from :data:`CAPTIONS` and :data:`NOTES`."""
+    for name in CAPTIONS:
+        with atomic_path(Path(folder) / f"{name}.rst") as tmp:
+            Path(tmp).write_text(report_caption(name))
+
+
+if __name__ == "__main__":
+    write_report_captions(sys.argv[1] if len(sys.argv) > 1 else "workflow/report")

@@ -5,23 +5,24 @@ from __future__ import annotations
 import numpy as np
 
 from .bounds import _by_N
-from .common import save, titled_figure
+from .common import convergence_axes, fit_log_ylim, save, titled_figure
 
-
-def _energy_axes(ax, ylabel: str = "transient energy E") -> None:
-    ax.set_yscale("log")
-    ax.set_ylim(bottom=1e-2)  # estimates start from zero; the plant from E(0) = 1
-    ax.set_xlabel("t")
-    ax.set_ylabel(ylabel)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+_E = "transient energy $E$"
+_E_EST = "estimated transient energy $E_{est}$"
+_MARKERS = ({"marker": "o", "ms": 6}, {"marker": "s", "ms": 5, "mfc": "none"})
 
 
 def _energy_vs_N(name: str, data: dict, stem, key: str = "E") -> None:
-    fig, (ax,) = titled_figure(name)
-    for N, d in _by_N(data):
-        ax.plot(d["t"], d[key], label=f"N = {N}")
-    _energy_axes(ax, "estimated transient energy E_est" if key == "E_est" else "transient energy E")
+    """Energy histories for several N, and their differences from the largest N."""
+    fig, (top, bottom) = titled_figure(name, nrows=2, figsize=(8.0, 8.0), height_ratios=(3, 2))
+    curves = {N: (d["t"], d[key]) for N, d in _by_N(data)}
+    convergence_axes(top, bottom, curves, r"$|E_{est,N} - E_{est,N_{ref}}|$" if key == "E_est"
+                     else r"$|E_N - E_{N_{ref}}|$")
+    # estimates start from zero: fit the axis to where they have risen to their E(0) scale
+    fit_log_ylim(top, [y[t > 0] for t, y in curves.values()] if key == "E" else
+                 [y[y >= 1e-3 * y.max()] for _, y in curves.values()])
+    top.set_ylabel(_E_EST if key == "E_est" else _E)
+    bottom.set_xlabel("$t$")
     save(fig, stem)
 
 
@@ -40,44 +41,71 @@ def figure14(data: dict, stem) -> None:
     _energy_vs_N("fig14", data, stem, key="E_est")
 
 
-def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem) -> None:
+def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem,
+                    marks: dict | None = None) -> None:
     fig, (ax,) = titled_figure(name, N=int(d["attrs"]["N"]))
-    ax.plot(d["t"], values.real, label="real part")
-    ax.plot(d["t"], values.imag, label="imaginary part")
-    ax.plot(d["t"], np.abs(values), "k--", lw=1, label="magnitude")
-    ax.set_xlabel("t")
+    t = d["t"]
+    ax.plot(t, values.real, label="real part")
+    ax.plot(t, values.imag, label="imaginary part")
+    ax.plot(t, np.abs(values), "k--", lw=1, label="magnitude")
+    for (label, (time, value)), style in zip((marks or {}).items(), _MARKERS, strict=False):
+        ax.plot([time], [value], "k", ls="none", label=label, **style)
+    ax.set_xlabel("$t$")
     ax.set_ylabel(ylabel)
+    ax.set_xlim(t[0], t[-1] * 1.02)  # a marker at the end stays inside
     ax.grid(True, alpha=0.3)
-    ax.legend()
+    ax.legend(loc="best", fontsize=8)
     save(fig, stem)
 
 
 def figure9(data: dict, stem) -> None:
     """LQR control signal at the upper wall, d v(y=1)/dt."""
     d = data["lqr"]
-    _complex_signal("fig09", d, d["control"][:, 0], "U(1) = dṽ(y=1)/dt", stem)
+    _complex_signal("fig09", d, d["control"][:, 0], r"$U(1) = d\tilde{v}(y=1)/dt$", stem)
 
 
 def figure10(data: dict, stem) -> None:
     """LQR upper-wall velocity coefficient."""
     d = data["lqr"]
-    _complex_signal("fig10", d, d["wall_velocity"][:, 0], "ṽ(y = 1)", stem)
+    _complex_signal("fig10", d, d["wall_velocity"][:, 0], r"$\tilde{v}(y=1)$", stem)
 
 
 def figure11(data: dict, stem) -> None:
-    """Fluid depth transpired through the upper wall (time integral of its velocity)."""
+    """Fluid depth transpired through the upper wall (time integral of its velocity), with
+    the largest magnitude (the text table's value) and the final one, as the run stored them."""
     d = data["lqr"]
-    _complex_signal("fig11", d, d["transpired"][:, 0], "fluid depth transpired / h", stem)
+    peak, final = float(d["peak_transpired"]), float(d["final_transpired"])
+    marks = {
+        f"largest magnitude {peak:.4g} at $t$ = {float(d['peak_time_transpired']):g}":
+            (float(d["peak_time_transpired"]), peak),
+        f"final magnitude {final:.4g} at $t$ = {float(d['t'][-1]):g} (change over the last "
+        f"tenth of the run: {float(d['transpired_change_last_tenth']):+.2g} of the largest)":
+            (float(d["t"][-1]), final),
+    }
+    _complex_signal("fig11", d, d["transpired"][:, 0], "fluid depth transpired / $h$", stem,
+                    marks)
+
+
+def _plant_and_estimates(ax, t, E, estimates: dict) -> None:
+    ax.plot(t, E, "k", lw=2, label="plant $E$")
+    for label, (t_est, E_est) in estimates.items():
+        ax.plot(t_est, E_est, label=label)
+    # the plant sets the range; estimates rise into it from zero
+    fit_log_ylim(ax, [E] + [E_est[E_est >= E.min()] for _, E_est in estimates.values()])
+    ax.set_xlabel("$t$")
+    ax.set_ylabel(_E)
+    ax.set_xlim(t[0], t[-1])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
 
 
 def figure13(data: dict, stem) -> None:
     """Plant energy and estimated energy for the tuned and the uniform estimator."""
     first = next(iter(data.values()))
     fig, (ax,) = titled_figure("fig13", N=int(first["attrs"]["N"]))
-    ax.plot(first["t"], first["E"], "k", lw=2, label="plant E")
-    for label, d in data.items():
-        ax.plot(d["t"], d["E_est"], label=f"{label} estimator E_est")
-    _energy_axes(ax)
+    _plant_and_estimates(ax, first["t"], first["E"],
+                         {f"{kind} estimator $E_{{est}}$": (d["t"], d["E_est"])
+                          for kind, d in data.items()})
     save(fig, stem)
 
 
@@ -85,7 +113,5 @@ def figure15(data: dict, stem) -> None:
     """LQG plant energy and estimated energy."""
     d = data["lqg"]
     fig, (ax,) = titled_figure("fig15", N=int(d["attrs"]["N"]))
-    ax.plot(d["t"], d["E"], "k", lw=2, label="plant E")
-    ax.plot(d["t"], d["E_est"], label="estimated E_est")
-    _energy_axes(ax)
+    _plant_and_estimates(ax, d["t"], d["E"], {"estimated $E_{est}$": (d["t"], d["E_est"])})
     save(fig, stem)
