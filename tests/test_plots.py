@@ -325,3 +325,12 @@ def test_report_captions_are_valid_restructuredtext(name):
     maths = [node for node in tree.findall() if node.tagname == "math"]
     assert len(maths) == common.report_caption(name).count(":math:")
     assert ":math:" not in tree.astext()
+
+
+@pytest.mark.parametrize("name,key", [("fig09", "control"), ("fig10", "wall_velocity")])
+def test_control_figures_end_when_the_signal_has_died_out(drawn, name, key):
+    d = synthetic(name)["lqr"]
+    signal = np.abs(d[key][:, 0])
+    end = np.max(drawn(name).axes[0].get_lines()[0].get_xdata())
+    assert end < d["t"][-1]  # not the whole (long) run
+    assert np.all(signal[d["t"] > end] < linsim.ACTIVE_FRACTION * signal.max())

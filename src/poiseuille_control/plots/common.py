@@ -85,6 +85,9 @@ _MODE_NUMBERS = (_MODE_ORDER + " The paper's real-valued "
                  "mode $2k-1$ and $2k$ are both our mode $k$ (which of the two carries a "
                  "pair is LAPACK's arbitrary choice of basis). The annotations give each "
                  "pair in both numberings.")
+ACTIVE_FRACTION = 0.01  # figures 9-10 end where |signal| stays below this of its peak
+_ACTIVE = (f"shown to 1.5 times the last time its magnitude reaches {ACTIVE_FRACTION:.0%} of "
+           "its peak (the LQR run is longer, for figure 11).")
 _NONLINEAR = (r"Non-linear: finite-volume solver, energy by mesh integration (eq. 9). "
               r"Linear: the spectral model's simulation scaled to the same $E(0)$, shown on "
               "the time range both cover.")
@@ -120,8 +123,8 @@ NOTES = {
     "fig08": r"$E = \mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19) by exact propagation. "
              + _CONVERGENCE,
     "fig09": r"Control $U(1) = d\tilde{v}(y=1)/dt$ of $u = -K\mathbf{X}$ (eq. 8), complex "
-             "Fourier coefficient.",
-    "fig10": r"$\tilde{v}(y=1)$, the time integral of the control.",
+             f"Fourier coefficient; {_ACTIVE}",
+    "fig10": r"$\tilde{v}(y=1)$, the time integral of the control; " + _ACTIVE,
     "fig11": r"Time integral of $\tilde{v}(y=1)$; the LQR linear simulation runs longer "
              "than the others so that the peak or plateau is reached. The marker "
              r"is the largest $|\cdot|$ (the value the text table compares with the "

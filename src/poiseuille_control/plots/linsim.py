@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .bounds import _by_N
-from .common import convergence_axes, fit_log_ylim, save, titled_figure
+from .common import ACTIVE_FRACTION, convergence_axes, fit_log_ylim, save, titled_figure
 
 _E = "transient energy $E$"
 _E_EST = "estimated transient energy $E_{est}$"
@@ -41,10 +41,20 @@ def figure14(data: dict, stem) -> None:
     _energy_vs_N("fig14", data, stem, key="E_est")
 
 
+def active_until(t: np.ndarray, values: np.ndarray, fraction: float = ACTIVE_FRACTION) -> float:
+    """The last time |values| reaches ``fraction`` of its peak (the LQR run is long for
+    figure 11's plateau; the control and wall velocity have died out well before)."""
+    magnitude = np.abs(values)
+    return float(t[np.flatnonzero(magnitude >= fraction * magnitude.max())[-1]])
+
+
 def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem,
-                    marks: dict | None = None) -> None:
+                    marks: dict | None = None, clip: bool = False) -> None:
     fig, (ax,) = titled_figure(name, N=int(d["attrs"]["N"]))
     t = d["t"]
+    if clip:
+        keep = t <= min(t[-1], 1.5 * active_until(t, values))
+        t, values = t[keep], values[keep]
     ax.plot(t, values.real, label="real part")
     ax.plot(t, values.imag, label="imaginary part")
     ax.plot(t, np.abs(values), "k--", lw=1, label="magnitude")
@@ -61,13 +71,15 @@ def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem,
 def figure9(data: dict, stem) -> None:
     """LQR control signal at the upper wall, d v(y=1)/dt."""
     d = data["lqr"]
-    _complex_signal("fig09", d, d["control"][:, 0], r"$U(1) = d\tilde{v}(y=1)/dt$", stem)
+    _complex_signal("fig09", d, d["control"][:, 0], r"$U(1) = d\tilde{v}(y=1)/dt$", stem,
+                    clip=True)
 
 
 def figure10(data: dict, stem) -> None:
     """LQR upper-wall velocity coefficient."""
     d = data["lqr"]
-    _complex_signal("fig10", d, d["wall_velocity"][:, 0], r"$\tilde{v}(y=1)$", stem)
+    _complex_signal("fig10", d, d["wall_velocity"][:, 0], r"$\tilde{v}(y=1)$", stem,
+                    clip=True)
 
 
 def figure11(data: dict, stem) -> None:
