@@ -13,7 +13,6 @@ import pytest
 from matplotlib.colors import LogNorm
 from matplotlib.text import Text
 
-from poiseuille_control import plots
 from poiseuille_control.linsim import transpired_summary
 from poiseuille_control.plots import FIGURE_NAMES, FIGURES, bounds, cfd, common, linsim, modes
 
@@ -124,16 +123,14 @@ def drawn(monkeypatch, tmp_path):
         fig.canvas.draw()  # lays out ticks and parses every mathtext string
         captured.append(fig)
 
-    for module in (bounds, cfd, linsim, modes):
+    for module in (bounds, cfd, linsim, modes):  # the figures look save up when they run
         monkeypatch.setattr(module, "save", keep)
-    plots.FIGURES.clear()  # registry closures were bound before the patch
 
     def draw(name):
         FIGURES[name](synthetic(name), tmp_path / name)
         return captured[-1]
 
     yield draw
-    plots.FIGURES.clear()
     plt.close("all")
 
 
