@@ -64,11 +64,13 @@ def _lqe(N: int) -> dict:
             "E_error": E - _estimate(N)}
 
 
-def _cfd(unstable: bool = False, estimate: bool = False, t_end: float = 2000.0) -> dict:
+def _cfd(onset_signal: str = "none", estimate: bool = False, t_end: float = 2000.0) -> dict:
     t = np.arange(0.0, t_end + 1.0, 1.0)
     E = 2.2e-5 * _energy(100, t) / (1.0 + t / 100.0)
-    run = {"attrs": {"status": "unstable" if unstable else "completed"}, "t": t, "E_mesh": E,
-           "E_states": 0.6 * E}
+    unstable = onset_signal != "none"
+    attrs = {"status": "unstable" if unstable else "completed", "onset_signal": onset_signal,
+             "onset": 0.7 * t_end if unstable else np.nan}
+    run = {"attrs": attrs, "t": t, "E_mesh": E, "E_states": 0.6 * E}
     if estimate:
         run["E_est"] = E * (1.0 - np.exp(-t / 30.0))
     return run
@@ -103,8 +105,10 @@ def synthetic(name: str) -> dict:
         "fig15": {"lqg": _lqe(24)},
         "fig16": {"run": _cfd(estimate=True), "linear": _lqe(100)},
         "fig17": {"run": _cfd(), "linear": _lqr(100)},
-        "fig18": {"run": _cfd(unstable=True, estimate=True, t_end=700.0), "linear": _lqe(100)},
-        "fig19": {"run": _cfd(estimate=True, t_end=500.0), "linear": _lqe(100)},
+        # growth detected, run completed / stopped early at the energy ceiling
+        "fig18": {"run": _cfd("E_mesh", estimate=True, t_end=1500.0), "linear": _lqe(100)},
+        "fig19": {"run": _cfd("energy ceiling", estimate=True, t_end=500.0),
+                  "linear": _lqe(100)},
         "fig_lqe_sweep": {f"N{N}": _lqe_sweep(N) for N in (16, 24)},
     }
     for name_ in ("fig03", "fig04", "fig05", "fig06", "fig07"):
@@ -233,8 +237,8 @@ def test_linear_and_nonlinear_curves_share_one_time_range(drawn, name):
     fig = drawn(name)
     data = synthetic(name)
     run, linear = data["run"], data["linear"]
-    unstable = run["attrs"]["status"] == "unstable"
-    end = linear["t"][-1] if unstable else min(run["t"][-1], linear["t"][-1])
+    stopped = run["attrs"]["onset_signal"] == "energy ceiling"
+    end = linear["t"][-1] if stopped else min(run["t"][-1], linear["t"][-1])
     lines = [line for line in fig.axes[0].get_lines() if len(line.get_xdata()) > 2]
     linear_lines = [line for line in lines if "linear" in line.get_label()
                     and "non-linear" not in line.get_label()]
@@ -244,6 +248,10 @@ def test_linear_and_nonlinear_curves_share_one_time_range(drawn, name):
     for line in linear_lines:
         assert np.max(line.get_xdata()) == pytest.approx(end)
     assert fig.axes[0].get_xlim()[1] == pytest.approx(end)
+    if run["attrs"]["status"] == "unstable":  # the onset is marked
+        onsets = [line.get_xdata()[0] for line in fig.axes[0].get_lines()
+                  if "unstable from" in line.get_label()]
+        assert onsets == [pytest.approx(run["attrs"]["onset"])]
 
 
 def test_figure17_shows_the_state_projected_energy(drawn):

@@ -6,14 +6,20 @@ import numpy as np
 
 from .common import common_time_range, fit_log_ylim, save, titled_figure
 
+_ONSET = {"E_mesh": "sustained growth of $E$",  # cfd.stability's signals
+          "wall_velocity": "sustained growth of the wall velocity",
+          "energy ceiling": "energy ceiling reached, run stopped"}
+
 
 def _nonlinear_vs_linear(name: str, data: dict, stem, states: bool = False) -> None:
     """Both simulations on the time range both cover (the linear run is scaled to the
     non-linear run's initial energy)."""
     run, linear = data["run"], data["linear"]
-    unstable = str(run["attrs"].get("status")) == "unstable"
-    # an unstable run stops early: the linear curve still runs to the planned common end
-    t_end = (float(linear["t"][-1]) if unstable
+    attrs = run["attrs"]
+    unstable = str(attrs.get("status")) == "unstable"
+    # a run stopped at the energy ceiling ends early: the linear curve still runs on
+    stopped = unstable and str(attrs.get("onset_signal")) == "energy ceiling"
+    t_end = (float(linear["t"][-1]) if stopped
              else common_time_range(run["t"], linear["t"]))
     nl, lin = run["t"] <= t_end, linear["t"] <= t_end
     E_start = float(run["E_mesh"][0])
@@ -34,8 +40,11 @@ def _nonlinear_vs_linear(name: str, data: dict, stem, states: bool = False) -> N
     for label, (t, E, keep, style) in curves.items():
         ax.plot(t[keep], E[keep], label=label, **style)
     if unstable:
-        ax.axvline(float(run["t"][-1]), color="0.4", ls=":", lw=1,
-                   label="unstable: non-linear run stopped")
+        onset = float(attrs.get("onset", run["t"][-1]))
+        onset = onset if np.isfinite(onset) else float(run["t"][-1])
+        ax.axvline(onset, color="0.4", ls=":", lw=1,
+                   label=f"non-linear run unstable from $t$ = {onset:g} "
+                         f"({_ONSET.get(str(attrs.get('onset_signal')), 'run stopped')})")
     # the mesh energy sets the range; estimates rise into it from zero
     floor = np.nanmin(run["E_mesh"][nl])
     fit_log_ylim(ax, [E[keep][E[keep] >= floor / 10] for _, E, keep, _ in curves.values()])
