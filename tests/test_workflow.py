@@ -139,7 +139,9 @@ def test_report_has_every_figure_with_its_caption(finished):
     result = snakemake(finished, "--report", "results/report.html")
     assert result.returncode == 0, result.stderr[-3000:]
     html = (finished / "results/report.html").read_text(errors="replace")
-    captions = ("Open-Loop Synchronic Transient Energy Bound", "LQG Transient Energy E vs Time")
+    # captions and notes of plots.common (mathtext becomes HTML formulas between the words)
+    captions = ("Open-Loop Synchronic Transient Energy Bound", "LQG Transient Energy",
+                "Under the doubling the paper", "State-projected")
     for caption in captions:
         assert caption in html
 
