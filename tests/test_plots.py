@@ -14,7 +14,7 @@ from matplotlib.colors import LogNorm
 from matplotlib.text import Text
 
 from poiseuille_control.linsim import transpired_summary
-from poiseuille_control.plots import FIGURE_NAMES, FIGURES, bounds, cfd, common, linsim, modes
+from poiseuille_control.plots import PAPER_FIGURES, FIGURES, bounds, cfd, common, linsim, modes
 
 REPORT = Path(__file__).resolve().parents[1] / "workflow" / "report"
 T = np.arange(0.0, 1000.5, 0.5)
@@ -142,7 +142,7 @@ def _texts(fig) -> list[str]:
     return [t.get_text() for t in fig.findobj(Text) if t.get_text().strip()]
 
 
-@pytest.mark.parametrize("name", FIGURE_NAMES)
+@pytest.mark.parametrize("name", PAPER_FIGURES)
 def test_figure_draws_with_mathtext_labels(drawn, name):
     fig = drawn(name)
     raw = [text for text in _texts(fig) if "_" in re.sub(r"\$[^$]*\$", "", text)]
@@ -150,7 +150,7 @@ def test_figure_draws_with_mathtext_labels(drawn, name):
     assert not fig.findobj(lambda a: getattr(a, "name", "") == "3d"), "no 3-D axes"
 
 
-@pytest.mark.parametrize("name", FIGURE_NAMES)
+@pytest.mark.parametrize("name", PAPER_FIGURES)
 def test_figure_writes_png_and_pdf(tmp_path, name):
     FIGURES[name](synthetic(name), tmp_path / name)
     for ext in ("png", "pdf"):
@@ -285,8 +285,8 @@ def test_transpired_summary_tells_peak_plateau_and_rise_apart():
 
 
 def test_captions_and_notes_cover_every_figure():
-    assert set(common.CAPTIONS) == set(common.NOTES) == set(FIGURE_NAMES)
-    for name in FIGURE_NAMES:
+    assert set(common.CAPTIONS) == set(common.NOTES) == set(PAPER_FIGURES)
+    for name in PAPER_FIGURES:
         text = common.caption(name, N=7)
         assert "{" + "N}" not in text
         assert text.count("$") % 2 == 0 and common.NOTES[name].count("$") % 2 == 0
@@ -304,7 +304,7 @@ def test_wrap_never_breaks_mathtext():
             assert line.count("$") % 2 == 0
 
 
-@pytest.mark.parametrize("name", FIGURE_NAMES)
+@pytest.mark.parametrize("name", PAPER_FIGURES)
 def test_report_captions_are_generated_from_plots_common(name):
     """workflow/report/NAME.rst == report_caption(NAME); regenerate them with
     `python -m poiseuille_control.plots.common workflow/report`."""
@@ -315,7 +315,7 @@ def test_report_captions_are_generated_from_plots_common(name):
     assert "$" not in text  # mathtext became :math: roles
 
 
-@pytest.mark.parametrize("name", FIGURE_NAMES)
+@pytest.mark.parametrize("name", PAPER_FIGURES)
 def test_report_captions_are_valid_restructuredtext(name):
     """Every :math: role is recognised (docutils reports no problem) once jinja has run."""
     from docutils.core import publish_doctree
