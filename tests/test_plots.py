@@ -14,7 +14,7 @@ from matplotlib.colors import LogNorm
 from matplotlib.text import Text
 
 from poiseuille_control.linsim import transpired_summary
-from poiseuille_control.plots import PAPER_FIGURES, FIGURES, bounds, cfd, common, linsim, modes
+from poiseuille_control.plots import FIGURES, PAPER_FIGURES, bounds, cfd, common, linsim, modes
 
 REPORT = Path(__file__).resolve().parents[1] / "workflow" / "report"
 T = np.arange(0.0, 1000.5, 0.5)
