@@ -19,8 +19,9 @@ STAGES = [
     ("model", "model build"), ("open_loop_bound", "open-loop bound"),
     ("lqr_sweep", "LQR r sweep (fig. 1)"), ("lqr_bound", "closed-loop bound"), ("lqr", "LQR"),
     ("lqe_sweep", "LQE s sweep"), ("lqe", "LQE"), ("modes", "modal analysis"),
-    ("linsim", "linear simulations"), ("cfd_grid_convergence", "tables"),
-    ("cfd_grid", "CFD grid study"), ("cfd", "CFD runs"), ("fig", "figures"),
+    ("linsim", "linear simulations"), ("cfd_convergence", "tables"),
+    ("cfd_grid", "CFD grid studies"), ("cfd_dt", "CFD time-step studies"), ("cfd", "CFD runs"),
+    ("fig", "figures"),
     ("table", "tables"), ("summary", "summary table"),
 ]
 

@@ -52,13 +52,13 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
     ol: [1, 5625, 10000]
     lqr: [1, 10000]
     lqg: [1, 5625, 10000]
-  convergence:               # grid study of the OL 10^4 E_0 run (with the production grid)
-    multiple: 10000
-    t_end: 600.0             # the table's window
-    grids:
-      - {ny: 48, nz: 16, stretching: 2.0}
-      - {ny: 64, nz: 24, stretching: 2.0}
-      - {ny: 128, nz: 48, stretching: 2.0}
+  convergence:               # issue 11: every Table 3 run to table_window on three grids (coarse,
+                             # cfd.grid, fine; at cfd.dt) and three time steps (cfd.dt and these;
+                             # on cfd.grid); the production run is a member of both
+    grids:                   # 1/sqrt(ny nz) shrinks by sqrt(2) per level: 64 x 24, 96 x 32, 128 x 48
+      coarse: {ny: 64, nz: 24, stretching: 2.0}
+      fine: {ny: 128, nz: 48, stretching: 2.0}
+    dt: [0.25, 0.125]        # dt/2, dt/4; each divides cfd.dt (the samples stay 0.5 apart)
 
 studies:                     # beyond the paper: `make studies` (not part of `make paper`)
   tolerance: 1.0e-4          # N = smallest candidate whose theta agrees with the next one's

@@ -42,21 +42,21 @@ modes:
 
 cfd:
   grid: {ny: 24, nz: 12, stretching: 2.0}
-  dt: 0.1
+  dt: 0.5                    # the production dt: few steps, so the studies below stay cheap
   t_end: 300.0
-  table_window: 300.0        # the whole (short) run; must not exceed t_end
-  sample_every: 10
-  checkpoint_every: 500
+  table_window: 150.0        # the studies run to here; must not exceed t_end
+  sample_every: 2
+  checkpoint_every: 100
   blowup_energy: 1.0
   runs:
     ol: [1, 5625, 10000]
     lqr: [1, 10000]
     lqg: [1, 5625, 10000]
-  convergence:
-    multiple: 10000
-    t_end: 300.0
+  convergence:               # tiny: the test suite runs these for all 8 runs
     grids:
-      - {ny: 16, nz: 8, stretching: 2.0}
+      coarse: {ny: 24, nz: 8, stretching: 2.0}   # ny < 24 blows the LQG 1e4 E0 run up
+      fine: {ny: 32, nz: 12, stretching: 2.0}
+    dt: [0.25, 0.125]
 
 studies:
   tolerance: 1.0e-2            # coarse: the LQR theta converges slowly in N at R = 2000

@@ -142,13 +142,21 @@ properties:
       convergence:
         type: object
         additionalProperties: false
-        required: [multiple, t_end, grids]
+        required: [grids, dt]
         properties:
-          multiple: {type: integer, minimum: 1}
-          t_end: {$ref: "#/definitions/positive"}
           grids:
+            type: object
+            additionalProperties: false
+            required: [coarse, fine]
+            properties:
+              coarse: {$ref: "#/definitions/grid"}
+              fine: {$ref: "#/definitions/grid"}
+          dt:
             type: array
-            items: {$ref: "#/definitions/grid"}
+            items: {$ref: "#/definitions/positive"}
+            minItems: 2
+            maxItems: 2
+            uniqueItems: true
   studies:
     type: object
     additionalProperties: false

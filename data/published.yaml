@@ -73,3 +73,5 @@ nonlinear_text:
   ol_large_agreement_until: 50          # section 6.7 (fig. 16): linear and non-linear agree up to t ~ 50
   lqr_large_linear_peak: 0.019          # section 6.7 (fig. 17): "the linear value of 0.019"
   lqg_5625_ol_reference_peak: 0.04      # section 6.7 (fig. 19): "open-loop plant ... approximately 0.04 (not shown)"
+  onset_erratic: 720                    # section 6.7 (fig. 18): LQG at 1e4 E0, the estimate "diverges
+                                        # erratically from time 720 onwards"

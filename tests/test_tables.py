@@ -7,8 +7,8 @@ import pytest
 from poiseuille_control.energy import base_flow_energy
 from poiseuille_control.tables import (
     comparison_rows,
+    exceeds,
     flatten,
-    run_name,
     to_csv,
     to_markdown,
     write_table,
@@ -43,9 +43,17 @@ def test_every_estimator_entry_says_it_rests_on_a_matched_reading(published):
     assert "matched" not in readings["ol_theta"]
 
 
-def test_run_names():
-    assert run_name("OL/LQE", 5625) == "ol_m5625"
-    assert run_name("LQG", 10000.0) == "lqg_m10000"
+def test_uncertainty_columns_and_the_exceeds_verdict():
+    assert exceeds(1.0, 1.2, 0.1) == "yes" and exceeds(1.0, 1.05, 0.1) == "no"
+    assert exceeds(1.0, 1.2, math.nan) == "n/a" and exceeds(math.nan, 1.2, 0.1) == "n/a"
+    rows = comparison_rows({"a": 2.0, "b": 3.0},
+                           {"a": 2.5, "b": 3.0}, {"a": {"grid": 0.1, "dt": 0.2, "total": 0.3}})
+    assert to_csv(rows).splitlines() == [
+        "quantity,paper,reproduced,rel_error,u_grid,u_dt,u_total,exceeds,reading",
+        "a,2,2.5,0.25,0.1,0.2,0.3,yes,", "b,3,3,0,nan,nan,nan,n/a,"]
+    md = to_markdown(rows, "T", notes="a note")
+    assert "| `a` | 2 | 2.5 | +25.000 % | 0.1 | 0.2 | 0.3 | yes |" in md
+    assert md.endswith("\na note\n")
 
 
 def test_base_flow_energy_is_four_fifteenths():

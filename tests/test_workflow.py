@@ -8,6 +8,7 @@ leaves every tracked file as it was (issue 9 item 6).
 
 from __future__ import annotations
 
+import csv
 import os
 import re
 import shutil
@@ -129,10 +130,35 @@ def test_changing_the_reynolds_number_rebuilds_the_models(finished):
 def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     config = with_config(finished, lambda c: c["cfd"]["grid"].__setitem__("ny", 28))
     rules = planned_rules(snakemake(finished, "-n", config=config))
-    assert rules["cfd_run"] == 8
-    allowed = {"cfd_run", "table3", "cfd_grid_convergence_table", "fig16", "fig17", "fig18",
-               "fig19", "table_text", "summary", "all"}
+    # the production runs and the time-step studies (on cfd.grid); the grid studies' own
+    # grids are unchanged
+    assert rules["cfd_run"] == 8 and rules["cfd_dt_study"] == 16
+    allowed = {"cfd_run", "cfd_dt_study", "table3", "cfd_convergence_table", "fig16", "fig17",
+               "fig18", "fig19", "table_text", "summary", "all"}
     assert set(rules) <= allowed, set(rules) - allowed
+
+
+def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, published):
+    """Issue 11 items 2 and 5: uncertainties from the studies in the workflow."""
+    with open(finished / "results/tables/table3.csv") as f:
+        rows = {row["quantity"]: row for row in csv.DictReader(f)}
+    window = yaml.safe_load((finished / "config/quick.yaml").read_text())["cfd"]["table_window"]
+    n_fields = sum(len({"E_max", "t", "E_est_max", "t_est"} & set(row))
+                   + (2 if row.get("unstable") else 0) for row in published["table3"])
+    assert len(rows) == n_fields
+    onset = rows["LQG.m10000.onset"]
+    assert float(onset["paper"]) == published["nonlinear_text"]["onset_erratic"]
+    assert f"LQG.m10000.E({window:g})" in rows
+    for name, row in rows.items():
+        if name.endswith(".onset"):
+            continue  # the studies stop at the window: no uncertainty of the onset
+        u = [float(row[k]) for k in ("u_grid", "u_dt", "u_total")]
+        assert all(x >= 0 for x in u) and u[2] >= u[0] + u[1] - 1e-12, (name, u)
+        gap = abs(float(row["reproduced"]) - float(row["paper"]))
+        assert row["exceeds"] == ("yes" if gap > u[2] else "no"), name
+    convergence = (finished / "results/tables/cfd_convergence.csv").read_text().splitlines()
+    # two studies per peak field, and of E(window) of every run
+    assert len(convergence) == 1 + 2 * (n_fields - 2 + len(published["table3"]))
 
 
 def test_report_has_every_figure_with_its_caption(finished):
@@ -252,12 +278,15 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
     ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
     ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
-    ("cfd.convergence.t_end", 0.05, "cfd.dt: 0.1 must be smaller than cfd.convergence.t_end"),
     ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
     ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
-    ("cfd.convergence.t_end", 200.0,
-     "cfd.convergence.t_end: 200 is shorter than cfd.table_window = 300"),
-    ("cfd.convergence.multiple", 10000.5, "cfd.convergence.multiple: 10000.5 is not of type"),
+    ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
+                                "intervals cfd.dt * cfd.sample_every = 1"),
+    # issue 11: the convergence studies
+    ("cfd.convergence.dt.1", 0.2, "cfd.convergence.dt.1: 0.2 does not divide cfd.dt = 0.5"),
+    ("cfd.convergence.dt", [0.25], "cfd.convergence.dt: [0.25] is too short"),
+    ("cfd.convergence.grids.fine.ny", 20,
+     "cfd.convergence.grids.fine: 20 x 12 is not finer than cfd.grid = 24 x 12"),
 ]
 
 

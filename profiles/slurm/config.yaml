@@ -70,7 +70,7 @@ groups:
   - fig19=report_cfd
   - table3=report_cfd
   - table_text=report_cfd
-  - cfd_grid_convergence_table=report_cfd
+  - cfd_convergence_table=report_cfd
   - summary=report_cfd
 group-components:       # up to this many independent pieces in one group job
   - report_linear=30

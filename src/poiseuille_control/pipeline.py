@@ -19,6 +19,7 @@ from .atomic import write_text
 from .bounds import FlowBound, closed_loop_bound, diachronic_bound, open_loop_bound
 from .cfd import make_grid, run_simulation
 from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
+from .cfd_tables import convergence_rows, table3_notes, table3_rows, write_convergence_table
 from .energy import energy_factor, reference_energy
 from .h5store import MARK
 from .linsim import peak, simulate_estimator, simulate_open_loop, simulate_state_feedback
@@ -30,7 +31,6 @@ from .tables import (
     comparison_rows,
     table1_values,
     table2_values,
-    table3_values,
     text_rows,
     text_values,
     write_table,
@@ -274,33 +274,18 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
 
 def table3_stage(published: str, csv_path: str, md_path: str, window: float,
                  **runs: str) -> None:
-    """Table 3 from the CFD runs: max over t < window of E and E_est, and the unstable flag."""
-    rows = comparison_rows(*table3_values(_published(published)["table3"], runs, window))
+    """Table 3 from the CFD runs: max over t < window of E and E_est, the instability onset,
+    each with its discretisation uncertainty from the grid and time-step studies (``runs``
+    named as in cfd_tables)."""
+    rows = table3_rows(_published(published), runs, window)
     write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
-                f"{window:g}")
+                f"{window:g}", notes=table3_notes(runs, window))
 
 
-def grid_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
-    """Peak energy of the same CFD run on several grids against the finest (issue 4)."""
-    rows = []
-    for name, path in runs.items():
-        data, attrs = read_h5(path)
-        E_max, t = peak(data["t"], data["E_mesh"], window)
-        rows.append({"grid": name, "ny": int(attrs["ny"]), "nz": int(attrs["nz"]),
-                     "E_max": E_max, "t": t})
-    rows.sort(key=lambda r: r["ny"] * r["nz"])
-    finest = rows[-1]["E_max"]
-    for row in rows:
-        row["rel_to_finest"] = row["E_max"] / finest - 1.0
-    header = "grid,ny,nz,E_max,t,rel_to_finest"
-    lines = [header] + [f"{r['grid']},{r['ny']},{r['nz']},{r['E_max']:.6g},{r['t']:.4g},"
-                        f"{r['rel_to_finest']:.4g}" for r in rows]
-    md = ["### CFD grid convergence (peak E, OL run)", "",
-          "| grid | ny | nz | max E | t | vs finest |", "|---|---:|---:|---:|---:|---:|"]
-    md += [f"| {r['grid']} | {r['ny']} | {r['nz']} | {r['E_max']:.5g} | {r['t']:.4g} | "
-           f"{100 * r['rel_to_finest']:+.2f} % |" for r in rows]
-    write_text(csv_path, "\n".join(lines) + "\n")
-    write_text(md_path, "\n".join(md) + "\n")
+def cfd_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
+    """Every Table 3 run on three grids and three time steps: members, observed order,
+    extrapolated value and the production run's uncertainty (issue 11 item 2)."""
+    write_convergence_table(convergence_rows(runs, window), csv_path, md_path, window)
 
 
 def summary_stage(summary: str, **tables: str) -> None:

@@ -20,6 +20,9 @@ from .energy import base_flow_energy
 from .linsim import peak, peak_index
 
 COLUMNS = ("quantity", "paper", "reproduced", "rel_error", "reading")
+# Table 3 (issue 11): the discretisation uncertainty of each reproduced value, from the
+# grid and time-step studies (cfd_tables), and whether |reproduced - paper| exceeds it.
+UNCERTAINTY_COLUMNS = ("u_grid", "u_dt", "u_total", "exceeds")
 
 _MATCHED = ("chosen by matching the published numbers; the literal readings are in "
             "table2_readings")
@@ -45,6 +48,10 @@ READINGS: dict[str, str] = {
     "text.lqr_fluid_transpired_peak": "peak |int v_u dt| of the linear LQR run",
     "text.small_perturbation": "E_states / E_mesh - 1 at the LQR peak, small perturbation",
     "text.large_perturbation": "1 - E_states / E_mesh at the LQR peak, 1e4 E0",
+    "nonlinear_text.onset_erratic": "LQG 1e4 E0: onset of sustained exponential growth of E or "
+                                    "the wall velocity (cfd/stability.py); NaN = stable",
+    "extra.lqg_large_energy_at_window_end": "LQG 1e4 E0: E on the mesh at t = table_window "
+                                            "(against the paper in Table 3, row E(window))",
 }
 
 
@@ -66,44 +73,75 @@ def flatten(section: Mapping, prefix: str = "") -> dict[str, float]:
     return flat
 
 
-def comparison_rows(published: Mapping, reproduced: Mapping[str, float]) -> list[dict]:
-    """One row per published quantity, in the paper's order; missing reproductions are NaN."""
+def exceeds(reproduced: float, paper: float, uncertainty: float) -> str:
+    """'yes' if |reproduced - paper| > uncertainty, 'no' if not, 'n/a' without an estimate."""
+    if not all(math.isfinite(x) for x in (reproduced, paper, uncertainty)):
+        return "n/a"
+    return "yes" if abs(reproduced - paper) > uncertainty else "no"
+
+
+def comparison_rows(published: Mapping, reproduced: Mapping[str, float],
+                    uncertainty: Mapping[str, Mapping[str, float]] | None = None) -> list[dict]:
+    """One row per published quantity, in the paper's order; missing reproductions are NaN.
+
+    With ``uncertainty`` ({quantity: {'grid': u, 'dt': u, 'total': u}}, missing = NaN) each row
+    also has the UNCERTAINTY_COLUMNS.
+    """
     rows = []
     for quantity, paper in flatten(published).items():
         value = float(reproduced.get(quantity, math.nan))
         paper = float(paper)
         rel = (value - paper) / paper if paper != 0 and math.isfinite(value) else math.nan
-        rows.append({"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel,
-                     "reading": reading_of(quantity)})
+        row = {"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel}
+        if uncertainty is not None:
+            u = uncertainty.get(quantity, {})
+            row |= {f"u_{part}": float(u.get(part, math.nan)) for part in ("grid", "dt", "total")}
+            row["exceeds"] = exceeds(value, paper, row["u_total"])
+        rows.append(row | {"reading": reading_of(quantity)})
     return rows
 
 
 def to_csv(rows: list[dict]) -> str:
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]) if rows else COLUMNS,
+                            lineterminator="\n")
     writer.writeheader()
     for row in rows:
         writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
     return buffer.getvalue()
 
 
-def to_markdown(rows: list[dict], title: str) -> str:
-    lines = [f"### {title}", "", "| quantity | paper | reproduced | rel. error | reading |",
-             "|---|---:|---:|---:|---|"]
+def _number(value: float) -> str:
+    return "n/a" if math.isnan(value) else f"{value:.3g}"
+
+
+def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
+    """A Markdown table with a heading; ``notes`` go below it."""
+    with_u = bool(rows) and "u_total" in rows[0]
+    u_head = " u grid | u dt | u total | \\|Δ\\| > u |" if with_u else ""
+    lines = [f"### {title}", "",
+             f"| quantity | paper | reproduced | rel. error |{u_head} reading |",
+             "|---|---:|---:|---:|" + ("---:|---:|---:|:---:|" if with_u else "") + "---|"]
     for row in rows:
         rel = row["rel_error"]
         rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
         paper = "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}"
+        u_cells = ""
+        if with_u:
+            u_cells = "".join(f" {_number(row[f'u_{p}'])} |" for p in ("grid", "dt", "total"))
+            u_cells += f" {row['exceeds']} |"
         lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} "
-                     f"| {row.get('reading', '')} |")
+                     f"|{u_cells} {row.get('reading', '')} |")
+    if notes:
+        lines += ["", notes.rstrip("\n")]
     return "\n".join(lines) + "\n"
 
 
 def write_table(rows: list[dict], csv_path: str | os.PathLike, md_path: str | os.PathLike,
-                title: str) -> None:
+                title: str, notes: str = "") -> None:
     """Write both forms atomically."""
     write_text(csv_path, to_csv(rows))
-    write_text(md_path, to_markdown(rows, title))
+    write_text(md_path, to_markdown(rows, title, notes))
 
 
 def _scalar(path: str, name: str) -> float:
@@ -135,42 +173,6 @@ def table2_values(ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
         "lqg_theta": _scalar(lqg_sim, "peak_E"),
         "lqg_lqe_theta_est": _scalar(lqg_sim, f"peak_{estimate}"),
     }
-
-
-SYSTEM_KEYS = {"OL/LQE": "ol", "LQR": "lqr", "LQG": "lqg"}
-
-
-def run_name(system: str, multiple: float) -> str:
-    """Input name of a CFD run artefact, e.g. 'ol_m5625'."""
-    return f"{SYSTEM_KEYS.get(system, system)}_m{int(multiple)}"
-
-
-def table3_values(published: list[dict], runs: Mapping[str, str],
-                  window: float) -> tuple[dict, dict]:
-    """(published, reproduced) flat dicts for Table 3; ``runs`` maps run names to artefacts.
-
-    Quantities are '<system>.m<multiple>.<field>' with fields E_max, t, E_est_max, t_est and,
-    where the paper marks the run unstable, 'unstable' (1 = unstable).
-    """
-    paper: dict[str, float] = {}
-    reproduced: dict[str, float] = {}
-    for row in published:
-        name = run_name(row["system"], row["E0_multiple"])
-        prefix = f"{row['system']}.m{int(row['E0_multiple'])}"
-        data, attrs = read_h5(runs[name])
-        E_max, t = peak(data["t"], data["E_mesh"], window)
-        found = {"E_max": E_max, "t": t}
-        if "E_est" in data:
-            found["E_est_max"], found["t_est"] = peak(data["t"], data["E_est"], window)
-        found["unstable"] = 1.0 if str(attrs["status"]) == "unstable" else 0.0
-        for field in ("E_max", "t", "E_est_max", "t_est"):
-            if field in row:
-                paper[f"{prefix}.{field}"] = float(row[field])
-                reproduced[f"{prefix}.{field}"] = found.get(field, math.nan)
-        if row.get("unstable"):
-            paper[f"{prefix}.unstable"] = 1.0
-            reproduced[f"{prefix}.unstable"] = found["unstable"]
-    return paper, reproduced
 
 
 def text_values(artefacts: Mapping[str, str], window: float, s: float | None = None,
@@ -213,6 +215,12 @@ def text_values(artefacts: Mapping[str, str], window: float, s: float | None = N
         else math.nan
     run = load("cfd_ol_m5625")
     values["nonlinear_text.lqg_5625_ol_reference_peak"] = peak(run["t"], run["E_mesh"], window)[0]
+    # the LQG 1e4 E0 instability by its onset (NaN: stable) and the energy it has reached at
+    # the end of Table 3's window (the paper gives both: issue 11 item 5)
+    run, attrs = read_h5(artefacts["cfd_lqg_m10000"])
+    values["nonlinear_text.onset_erratic"] = float(attrs["onset"])
+    values["extra.lqg_large_energy_at_window_end"] = float(np.interp(window, run["t"],
+                                                                     run["E_mesh"]))
     lqe_data = load("lqe")
     values["extra.theta_error"] = float(lqe_data["theta_error"])
     values["extra.t_error"] = float(lqe_data["t_error"])

@@ -120,7 +120,7 @@ def clean(tmp_path_factory) -> Path:
     """One uninterrupted run of the model, synthesis, bounds and a short CFD run."""
     work = copy_workflow(tmp_path_factory.mktemp("clean"))
     short = changed_config(
-        work, lambda c: c["cfd"].update(t_end=20.0, table_window=20.0, checkpoint_every=50)
+        work, lambda c: c["cfd"].update(t_end=20.0, table_window=20.0, checkpoint_every=10)
     )
     (work / short).rename(work / CONFIG)
     succeeded(run(work, CFD))

@@ -1,4 +1,5 @@
 # Non-linear finite-volume Navier-Stokes runs (section 6.7), Table 3, figures 16-19.
+from poiseuille_control.cfd_tables import study_input
 
 CFD = config["cfd"]
 CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
@@ -36,24 +37,74 @@ rule cfd_run:
         "../scripts/stage.py"
 
 
+# Convergence studies (issue 11 item 2): every Table 3 run again, to Table 3's window, on the
+# coarse and fine grids (at cfd.dt) and at the smaller time steps (on cfd.grid); the
+# production run is the third member of both.  Members sample at the production run's times.
+CONV = CFD["convergence"]
+STUDY_PARAMS = CFD_RUN_PARAMS | {"t_end": CFD["table_window"]}
+
+
+def study_path(system, m, kind, member):
+    return f"{RESULTS}/cfd/convergence/{system}_m{m}_{kind}_{member}.h5"
+
+
+def table3_inputs():
+    """Every production run and its study members, named as cfd_tables reads them."""
+    inputs = {}
+    for system, m in CFD_RUNS:
+        run = f"{system}_m{m}"
+        inputs[run] = f"{RESULTS}/cfd/{run}.h5"
+        members = [("grid", level) for level in STUDY_GRIDS]
+        members += [("dt", i) for i in range(len(CONV["dt"]))]
+        for kind, member in members:
+            inputs[study_input(run, kind, member)] = study_path(system, m, kind, member)
+    return inputs
+
+
 rule cfd_grid_study:
     input:
-        **cfd_inputs("ol"),
+        unpack(lambda wc: cfd_inputs(wc.system)),
     output:
-        output=f"{RESULTS}/cfd/convergence/grid{{i}}.h5",
+        output=study_path("{system}", "{m}", "grid", "{level}"),
     params:
-        **(CFD_RUN_PARAMS | {"t_end": CFD["convergence"]["t_end"]}),
-        system="ol",
-        multiple=CFD["convergence"]["multiple"],
-        grid=lambda wc: CFD["convergence"]["grids"][int(wc.i)],
+        **STUDY_PARAMS,
+        system=lambda wc: wc.system,
+        multiple=lambda wc: int(wc.m),
+        grid=lambda wc: CONV["grids"][wc.level],
     threads: 1
     resources:
-        runtime=scaled(60),  # up to 128 x 48 cells
+        runtime=scaled(30),  # ~4 s on 128 x 48 to t = 600
         mem_mb=scaled(4000),
     log:
-        f"{RESULTS}/logs/cfd_grid{{i}}.log",
+        f"{RESULTS}/logs/cfd_grid_{{system}}_m{{m}}_{{level}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/cfd_grid{{i}}.tsv",
+        f"{RESULTS}/benchmarks/cfd_grid_{{system}}_m{{m}}_{{level}}.tsv",
+    script:
+        "../scripts/stage.py"
+
+
+rule cfd_dt_study:
+    input:
+        unpack(lambda wc: cfd_inputs(wc.system)),
+    output:
+        output=study_path("{system}", "{m}", "dt", "{i}"),
+    params:
+        # the same sample times as the production run (common.smk: dt divides cfd.dt)
+        **(STUDY_PARAMS | {
+            "dt": lambda wc: CONV["dt"][int(wc.i)],
+            "sample_every": lambda wc: CFD["sample_every"] * round(CFD["dt"] / CONV["dt"][int(wc.i)]),
+        }),
+        system=lambda wc: wc.system,
+        multiple=lambda wc: int(wc.m),
+        grid=CFD["grid"],
+    threads: 1
+    resources:
+        runtime=scaled(30),  # ~6 s at dt/4 to t = 600
+        mem_mb=scaled(2000),
+    log:
+        f"{RESULTS}/logs/cfd_dt_{{system}}_m{{m}}_{{i}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_dt_{{system}}_m{{m}}_{{i}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -61,7 +112,7 @@ rule cfd_grid_study:
 rule table3:
     input:
         published=config["published"],
-        **{f"{s}_m{m}": f"{RESULTS}/cfd/{s}_m{m}.h5" for s, m in CFD_RUNS},
+        **table3_inputs(),
     output:
         csv_path=report(
             f"{RESULTS}/tables/table3.csv", caption="../report/table.rst", category="Tables"
@@ -78,24 +129,22 @@ rule table3:
         "../scripts/stage.py"
 
 
-rule cfd_grid_convergence_table:
+rule cfd_convergence_table:
     input:
-        production=f"{RESULTS}/cfd/ol_m{CFD['convergence']['multiple']}.h5",
-        **{f"grid{i}": f"{RESULTS}/cfd/convergence/grid{i}.h5"
-           for i in range(len(CFD["convergence"]["grids"]))},
+        **table3_inputs(),
     output:
         csv_path=report(
-            f"{RESULTS}/tables/cfd_grid_convergence.csv",
+            f"{RESULTS}/tables/cfd_convergence.csv",
             caption="../report/table.rst",
             category="Tables",
         ),
-        md_path=f"{RESULTS}/tables/cfd_grid_convergence.md",
+        md_path=f"{RESULTS}/tables/cfd_convergence.md",
     params:
-        stage="grid_convergence_stage",
+        stage="cfd_convergence_stage",
         window=CFD["table_window"],
     log:
-        f"{RESULTS}/logs/cfd_grid_convergence.log",
+        f"{RESULTS}/logs/cfd_convergence.log",
     benchmark:
-        f"{RESULTS}/benchmarks/cfd_grid_convergence.tsv",
+        f"{RESULTS}/benchmarks/cfd_convergence.tsv",
     script:
         "../scripts/stage.py"

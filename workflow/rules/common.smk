@@ -56,29 +56,56 @@ def check_published(path: str) -> None:
         refuse("published", f"{path!r} does not exist")
 
 
+def whole_multiple(a: float, b: float) -> bool:
+    """a is a whole number (>= 1) of b."""
+    n = a / b
+    return round(n) >= 1 and abs(n - round(n)) <= 1e-9 * n
+
+
 def check_times(cfg: dict) -> None:
     """Cross-field checks the schema cannot express (issue 9 item 3).
 
     Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
-    Table 3 and the grid-convergence table take their maxima over, so no table compares a
-    truncated run with a full one.
+    Table 3 takes its maxima over, so no table compares a truncated run with a full one.
+    The convergence studies (issue 11) run to the window: their time steps divide cfd.dt, so
+    every member samples at the same times, and their grids bracket cfd.grid.
     """
     linsim, cfd = cfg["linsim"], cfg["cfd"]
+    window = cfd["table_window"]
+    conv_dts = [(f"cfd.convergence.dt.{i}", dt) for i, dt in enumerate(cfd["convergence"]["dt"])]
     runs = (("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
             ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
-            ("cfd.dt", cfd["dt"], "cfd.convergence.t_end", cfd["convergence"]["t_end"]))
+            ("cfd.dt", cfd["dt"], "cfd.table_window", window))
     for dt_key, dt, end_key, t_end in runs:
         if not dt < t_end:
             refuse(dt_key, f"{dt:g} must be smaller than {end_key} = {t_end:g}")
-        steps = t_end / dt
-        if abs(steps - round(steps)) > 1e-9 * steps:
+        if not whole_multiple(t_end, dt):
             refuse(end_key, f"{t_end:g} is not a whole number of time steps {dt_key} = {dt:g}")
-    window = cfd["table_window"]
-    for end_key, t_end in (("cfd.t_end", cfd["t_end"]),
-                           ("cfd.convergence.t_end", cfd["convergence"]["t_end"])):
-        if t_end < window:
-            refuse(end_key, f"{t_end:g} is shorter than cfd.table_window = {window:g} "
+    if cfd["t_end"] < window:
+        refuse("cfd.t_end", f"{cfd['t_end']:g} is shorter than cfd.table_window = {window:g} "
                             "(the tables take maxima over t < table_window)")
+    interval = cfd["dt"] * cfd["sample_every"]
+    if not whole_multiple(window, interval):
+        refuse("cfd.table_window", f"{window:g} is not a whole number of sample intervals "
+                                   f"cfd.dt * cfd.sample_every = {interval:g}")
+    for key, dt in conv_dts:
+        if not dt < cfd["dt"]:
+            refuse(key, f"{dt:g} must be smaller than cfd.dt = {cfd['dt']:g}")
+        if not whole_multiple(cfd["dt"], dt):
+            refuse(key, f"{dt:g} does not divide cfd.dt = {cfd['dt']:g} (the studies sample "
+                        "at the production run's times)")
+    grid, levels = cfd["grid"], cfd["convergence"]["grids"]
+    cells = grid["ny"] * grid["nz"]
+    for level, finer in (("coarse", False), ("fine", True)):
+        g = levels[level]
+        if (g["ny"] * g["nz"] > cells) != finer or g["ny"] * g["nz"] == cells:
+            refuse(f"cfd.convergence.grids.{level}",
+                   f"{g['ny']} x {g['nz']} is not {'finer' if finer else 'coarser'} than "
+                   f"cfd.grid = {grid['ny']} x {grid['nz']}")
+        if g["stretching"] != grid["stretching"]:
+            refuse(f"cfd.convergence.grids.{level}.stretching",
+                   f"{g['stretching']:g} differs from cfd.grid.stretching = "
+                   f"{grid['stretching']:g} (the study refines one family of grids)")
 
 
 check_config(config)
@@ -86,15 +113,18 @@ check_config(config)
 _SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
 NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]
 CFD_SYSTEMS = list(_SCHEMA["cfd"]["properties"]["runs"]["properties"])
+STUDY_GRIDS = _SCHEMA["cfd"]["properties"]["convergence"]["properties"]["grids"]["required"]
 
-# The one wildcard_constraints block: every {N}, {m} (multiple of E_0) and {i} (grid) is an
-# integer; {noise} and {system} take the values the schema allows.
+# The one wildcard_constraints block: every {N}, {m} (multiple of E_0) and {i} (index of a
+# study time step) is an integer; {noise}, {system} and {level} (study grid) take the values
+# the schema allows.
 wildcard_constraints:
     N=r"\d+",
     m=r"\d+",
     i=r"\d+",
     noise="|".join(NOISE_KINDS),
     system="|".join(CFD_SYSTEMS),
+    level="|".join(STUDY_GRIDS),
 
 
 def scaled(request):
@@ -120,7 +150,7 @@ def figure_files(names):
 
 def all_targets():
     targets = figure_files(FIGURES)
-    tables = ("table1", "table2", "table2_readings", "table3", "text", "cfd_grid_convergence")
+    tables = ("table1", "table2", "table2_readings", "table3", "text", "cfd_convergence")
     targets += [f"{RESULTS}/tables/{t}.{ext}" for t in tables for ext in ("csv", "md")]
     return targets + [f"{RESULTS}/tables/summary.md"]
 

@@ -52,7 +52,7 @@ rule summary:
     input:
         **{name: f"{RESULTS}/tables/{name}.md"
            for name in ("table1", "table2", "table2_readings", "table3", "text",
-                        "cfd_grid_convergence")},
+                        "cfd_convergence")},
     output:
         summary=f"{RESULTS}/tables/summary.md",
     params:
@@ -80,6 +80,7 @@ rule table_text:
         cfd_lqr_m10000=f"{RESULTS}/cfd/lqr_m10000.h5",
         cfd_ol_m10000=f"{RESULTS}/cfd/ol_m10000.h5",
         cfd_ol_m5625=f"{RESULTS}/cfd/ol_m5625.h5",
+        cfd_lqg_m10000=f"{RESULTS}/cfd/lqg_m10000.h5",
         lqe_sweep=f"{RESULTS}/synthesis/lqe_sweep_N{N_PROD}.h5",
     output:
         csv_path=report(
