@@ -10,13 +10,12 @@ from poiseuille_control.cfd_tables import (
     convergence_rows,
     group_runs,
     production_uncertainty,
-    run_name,
     run_values,
-    study_input,
     table3_rows,
     write_convergence_table,
 )
 from poiseuille_control.convergence import SAFETY, effective_spacing
+from poiseuille_control.runnames import run_name, study_input
 
 WINDOW = 600.0
 PRODUCTION = {"ny": 96, "nz": 32, "dt": 0.5}

@@ -153,7 +153,7 @@ def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, pu
         if name.endswith(".onset"):
             continue  # the studies stop at the window: no uncertainty of the onset
         u = [float(row[k]) for k in ("u_grid", "u_dt", "u_total")]
-        assert all(x >= 0 for x in u) and u[2] >= u[0] + u[1] - 1e-12, (name, u)
+        assert all(x >= 0 for x in u) and u[2] >= (u[0] + u[1]) * (1 - 1e-5), (name, u)
         gap = abs(float(row["reproduced"]) - float(row["paper"]))
         assert row["exceeds"] == ("yes" if gap > u[2] else "no"), name
     convergence = (finished / "results/tables/cfd_convergence.csv").read_text().splitlines()

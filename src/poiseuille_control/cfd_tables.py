@@ -7,7 +7,7 @@ member of both.  Each reproduced value carries the discretisation uncertainty of
 production run estimated from the two studies (:mod:`.convergence`).
 
 Run artefacts are passed by name: ``'<system>_m<multiple>'`` (e.g. 'lqg_m10000') is the
-production run and :func:`study_input` names the study members.
+production run and :func:`.runnames.study_input` names the study members.
 """
 
 from __future__ import annotations
@@ -21,26 +21,12 @@ from .artefacts import read_h5
 from .atomic import write_text
 from .convergence import ORDER_RANGE, SAFETY, Refinement, effective_spacing, refinement_study
 from .linsim import peak
+from .runnames import SEPARATOR, STUDY_KINDS, run_name
 from .tables import comparison_rows, to_csv
 
-SYSTEM_KEYS = {"OL/LQE": "ol", "LQR": "lqr", "LQG": "lqg"}
 PEAK_FIELDS = ("E_max", "t", "E_est_max", "t_est")
 TIME_FIELDS = ("t", "t_est")
-STUDY_KINDS = ("grid", "dt")
-_SEPARATOR = "__"
 ONSET_PAPER = "onset_erratic"  # published.yaml nonlinear_text: "diverges erratically from 720"
-
-
-def run_name(system: str, multiple: float) -> str:
-    """Input name of a CFD run artefact, e.g. 'ol_m5625'."""
-    return f"{SYSTEM_KEYS.get(system, system)}_m{int(multiple)}"
-
-
-def study_input(run: str, kind: str, member: str | int) -> str:
-    """Input name of a study member: ``kind`` 'grid' (member 'coarse'/'fine') or 'dt'."""
-    if kind not in STUDY_KINDS:
-        raise ValueError(f"study kind must be one of {STUDY_KINDS}, got {kind!r}")
-    return f"{run}{_SEPARATOR}{kind}_{member}"
 
 
 def window_field(window: float) -> str:
@@ -52,7 +38,7 @@ def group_runs(runs: Mapping[str, str]) -> dict[str, dict[str, list[str]]]:
     """{run: {'production': [path], 'grid': [paths], 'dt': [paths]}} from named inputs."""
     grouped: dict[str, dict[str, list[str]]] = {}
     for name, path in runs.items():
-        run, _, member = name.partition(_SEPARATOR)
+        run, _, member = name.partition(SEPARATOR)
         kind = member.split("_", 1)[0] if member else "production"
         if kind not in ("production", *STUDY_KINDS):
             raise ValueError(f"input {name!r}: unknown study kind {kind!r}")

@@ -1,8 +1,4 @@
 # Non-linear finite-volume Navier-Stokes runs (section 6.7), Table 3, figures 16-19.
-from poiseuille_control.cfd_tables import study_input
-
-CFD = config["cfd"]
-CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
 
 
 CFD_RUN_PARAMS = dict(
@@ -40,25 +36,7 @@ rule cfd_run:
 # Convergence studies (issue 11 item 2): every Table 3 run again, to Table 3's window, on the
 # coarse and fine grids (at cfd.dt) and at the smaller time steps (on cfd.grid); the
 # production run is the third member of both.  Members sample at the production run's times.
-CONV = CFD["convergence"]
 STUDY_PARAMS = CFD_RUN_PARAMS | {"t_end": CFD["table_window"]}
-
-
-def study_path(system, m, kind, member):
-    return f"{RESULTS}/cfd/convergence/{system}_m{m}_{kind}_{member}.h5"
-
-
-def table3_inputs():
-    """Every production run and its study members, named as cfd_tables reads them."""
-    inputs = {}
-    for system, m in CFD_RUNS:
-        run = f"{system}_m{m}"
-        inputs[run] = f"{RESULTS}/cfd/{run}.h5"
-        members = [("grid", level) for level in STUDY_GRIDS]
-        members += [("dt", i) for i in range(len(CONV["dt"]))]
-        for kind, member in members:
-            inputs[study_input(run, kind, member)] = study_path(system, m, kind, member)
-    return inputs
 
 
 rule cfd_grid_study:

@@ -7,6 +7,7 @@ import jsonschema
 import yaml
 from snakemake.utils import validate
 from poiseuille_control.plots import PAPER_FIGURES
+from poiseuille_control.runnames import study_input
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
@@ -178,4 +179,26 @@ def cfd_inputs(system):
         inputs["lqr_path"] = f"{RESULTS}/synthesis/lqr_{prod}.h5"
     if system in ("ol", "lqg"):
         inputs["lqe_path"] = f"{RESULTS}/synthesis/lqe_{LQE_KIND}_{prod}.h5"
+    return inputs
+
+
+CFD = config["cfd"]
+CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in multiples]
+CONV = CFD["convergence"]
+
+
+def study_path(system, m, kind, member):
+    return f"{RESULTS}/cfd/convergence/{system}_m{m}_{kind}_{member}.h5"
+
+
+def table3_inputs():
+    """Every production run and its study members, named as cfd_tables reads them."""
+    inputs = {}
+    for system, m in CFD_RUNS:
+        run = f"{system}_m{m}"
+        inputs[run] = f"{RESULTS}/cfd/{run}.h5"
+        members = [("grid", level) for level in STUDY_GRIDS]
+        members += [("dt", i) for i in range(len(CONV["dt"]))]
+        for kind, member in members:
+            inputs[study_input(run, kind, member)] = study_path(system, m, kind, member)
     return inputs
