@@ -115,6 +115,11 @@ def _number(value: float) -> str:
     return "n/a" if math.isnan(value) else f"{value:.3g}"
 
 
+def _cell(text: str) -> str:
+    """Markdown table cell text: a bare '|' would end the cell."""
+    return text.replace("|", "\\|")
+
+
 def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
     """A Markdown table with a heading; ``notes`` go below it."""
     with_u = bool(rows) and "u_total" in rows[0]
@@ -131,7 +136,7 @@ def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
             u_cells = "".join(f" {_number(row[f'u_{p}'])} |" for p in ("grid", "dt", "total"))
             u_cells += f" {row['exceeds']} |"
         lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} "
-                     f"|{u_cells} {row.get('reading', '')} |")
+                     f"|{u_cells} {_cell(row.get('reading', ''))} |")
     if notes:
         lines += ["", notes.rstrip("\n")]
     return "\n".join(lines) + "\n"
