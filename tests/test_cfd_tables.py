@@ -80,8 +80,8 @@ def test_second_order_errors_give_the_gci_of_the_production_run(tmp_path):
     assert u["total"] == pytest.approx(u["grid"] + u["dt"])
     true_error = peak_energy(p["ny"], p["nz"], p["dt"]) - EXACT
     assert u["total"] > true_error  # the estimate covers the actual error
-    # a peak time that does not move with the discretisation: only the sampling remains
-    assert found["t"] == {"grid": 0.0, "dt": 0.0, "total": 0.5}
+    # a peak time that does not move with the discretisation has no uncertainty
+    assert found["t"] == {"grid": 0.0, "dt": 0.0, "total": 0.0}
 
 
 def test_table3_rows_say_whether_the_paper_lies_outside_the_uncertainty(tmp_path):
@@ -96,10 +96,13 @@ def test_table3_rows_say_whether_the_paper_lies_outside_the_uncertainty(tmp_path
     rows = {r["quantity"]: r for r in table3_rows(published, runs, WINDOW)}
     assert rows["OL/LQE.m1.E_max"]["exceeds"] == "no"
     assert rows["OL/LQE.m1.E_est_max"]["exceeds"] == "yes"
+    # peaks between samples: 150 and 200 exactly; the paper's 203.0 is 3 away
+    assert rows["OL/LQE.m1.t"]["reproduced"] == pytest.approx(150.0)
     assert rows["OL/LQE.m1.t"]["exceeds"] == "no" and rows["OL/LQE.m1.t_est"]["exceeds"] == "yes"
     assert set(rows) == {f"OL/LQE.m1.{f}" for f in ("E_max", "t", "E_est_max", "t_est")}
     assert list(rows["OL/LQE.m1.E_max"]) == ["quantity", "paper", "reproduced", "rel_error",
-                                             "u_grid", "u_dt", "u_total", "exceeds", "reading"]
+                                             "u_grid", "u_dt", "u_total", "paper_rounding",
+                                             "exceeds", "reading"]
 
 
 def test_an_unstable_run_is_reported_by_onset_and_by_its_energy_at_the_window_end(tmp_path):

@@ -9,6 +9,7 @@ from poiseuille_control.energy import state_energy
 from poiseuille_control.linsim import (
     peak,
     propagate,
+    refined_peak,
     simulate_estimator,
     simulate_open_loop,
     simulate_state_feedback,
@@ -133,3 +134,18 @@ def test_estimator_states_are_paper_states_with_the_returned_energies():
                                atol=1e-12)
     assert np.all(sim["x"][:, m.layout.wall] == 0)  # open loop: the walls stay shut
     assert "x" not in simulate_estimator(m, est.L_complex, sim["x"][0], 0.5, 1.0)
+
+
+def test_refined_peak_finds_the_peak_between_samples():
+    t = np.arange(0.0, 600.5, 0.5)
+    for centre in (378.6, 161.2, 124.5, 124.75):
+        E = 0.024 * np.exp(-(((t - centre) / 60.0) ** 2))
+        value, time = refined_peak(t, E, 600.0)
+        assert time == pytest.approx(centre, abs=1e-4) and value == pytest.approx(0.024, rel=1e-8)
+        assert value >= peak(t, E, 600.0)[0] * (1 - 1e-14)
+    rising = np.exp(t / 100.0)  # still rising at the window: the peak is at the window
+    value, time = refined_peak(t, rising, 600.0)
+    assert time == pytest.approx(600.0) and value == pytest.approx(np.exp(6.0), rel=1e-6)
+    decaying = np.exp(-t)  # largest at the first sample: kept as it is
+    assert refined_peak(t, decaying, 600.0) == (1.0, 0.0)
+    assert all(np.isnan(refined_peak(t, np.full_like(t, np.nan), 600.0)))

@@ -9,6 +9,8 @@ from poiseuille_control.tables import (
     comparison_rows,
     exceeds,
     flatten,
+    half_unit,
+    load_published,
     to_csv,
     to_markdown,
     write_table,
@@ -46,14 +48,27 @@ def test_every_estimator_entry_says_it_rests_on_a_matched_reading(published):
 def test_uncertainty_columns_and_the_exceeds_verdict():
     assert exceeds(1.0, 1.2, 0.1) == "yes" and exceeds(1.0, 1.05, 0.1) == "no"
     assert exceeds(1.0, 1.2, math.nan) == "n/a" and exceeds(math.nan, 1.2, 0.1) == "n/a"
-    rows = comparison_rows({"a": 2.0, "b": 3.0},
-                           {"a": 2.5, "b": 3.0}, {"a": {"grid": 0.1, "dt": 0.2, "total": 0.3}})
+    published = load_published("a: 2.0\nb: 3.0\nc: 1.90e-6\n")
+    rows = comparison_rows(published, {"a": 2.5, "b": 3.0, "c": 1.9034e-6},
+                           {"a": {"grid": 0.1, "dt": 0.2, "total": 0.3},
+                            "c": {"grid": 1e-10, "dt": 1e-12, "total": 1.01e-10}})
     assert to_csv(rows).splitlines() == [
-        "quantity,paper,reproduced,rel_error,u_grid,u_dt,u_total,exceeds,reading",
-        "a,2,2.5,0.25,0.1,0.2,0.3,yes,", "b,3,3,0,nan,nan,nan,n/a,"]
+        "quantity,paper,reproduced,rel_error,u_grid,u_dt,u_total,paper_rounding,exceeds,reading",
+        "a,2,2.5,0.25,0.1,0.2,0.3,0.05,yes,", "b,3,3,0,nan,nan,nan,0.05,n/a,",
+        "c,1.9e-06,1.9034e-06,0.00178947,1e-10,1e-12,1.01e-10,5e-09,no,"]
     md = to_markdown(rows, "T", notes="a note")
-    assert "| `a` | 2 | 2.5 | +25.000 % | 0.1 | 0.2 | 0.3 | yes |" in md
+    assert "| `a` | 2 | 2.5 | +25.000 % | 0.1 | 0.2 | 0.3 | 0.05 | yes |" in md
     assert md.endswith("\na note\n")
+
+
+def test_half_a_unit_in_the_last_printed_digit():
+    published = load_published("a: 1.10e-5\nb: 378.6\nc: 600\nd: [3.12e-2, 4896.94]\n")
+    assert half_unit(published["a"]) == pytest.approx(5e-8)
+    assert half_unit(published["b"]) == pytest.approx(0.05)
+    assert half_unit(published["c"]) == 0.5 and published["c"] + 1 == 601
+    assert [half_unit(x) for x in published["d"]] == pytest.approx([5e-5, 0.005])
+    assert half_unit(1.10e-5) == 0.0  # a plain float has forgotten its digits
+    assert published["a"] == 1.10e-5 and isinstance(published["c"], int)
 
 
 def test_base_flow_energy_is_four_fifteenths():

@@ -155,7 +155,8 @@ def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, pu
         u = [float(row[k]) for k in ("u_grid", "u_dt", "u_total")]
         assert all(x >= 0 for x in u) and u[2] >= (u[0] + u[1]) * (1 - 1e-5), (name, u)
         gap = abs(float(row["reproduced"]) - float(row["paper"]))
-        assert row["exceeds"] == ("yes" if gap > u[2] else "no"), name
+        allowed = u[2] + float(row["paper_rounding"])
+        assert row["exceeds"] == ("yes" if gap > allowed else "no"), name
     convergence = (finished / "results/tables/cfd_convergence.csv").read_text().splitlines()
     # two studies per peak field, and of E(window) of every run
     assert len(convergence) == 1 + 2 * (n_fields - 2 + len(published["table3"]))

@@ -20,12 +20,11 @@ import numpy as np
 from .artefacts import read_h5
 from .atomic import write_text
 from .convergence import ORDER_RANGE, SAFETY, Refinement, effective_spacing, refinement_study
-from .linsim import peak
+from .linsim import refined_peak
 from .runnames import SEPARATOR, STUDY_KINDS, run_name
 from .tables import comparison_rows, to_csv
 
 PEAK_FIELDS = ("E_max", "t", "E_est_max", "t_est")
-TIME_FIELDS = ("t", "t_est")
 ONSET_PAPER = "onset_erratic"  # published.yaml nonlinear_text: "diverges erratically from 720"
 
 
@@ -50,19 +49,19 @@ def group_runs(runs: Mapping[str, str]) -> dict[str, dict[str, list[str]]]:
 
 
 def run_values(path: str, window: float) -> dict[str, float]:
-    """Table 3 fields of one run: peaks over t < window of E (E_max at t) and of E_est
-    (E_est_max at t_est, if the run has an estimator), E at t = window, the instability
-    onset (NaN if stable) and the sample interval."""
+    """Table 3 fields of one run: peaks over t < window (between samples: linsim.refined_peak)
+    of E (E_max at t) and of E_est (E_est_max at t_est, if the run has an estimator), E at
+    t = window and the instability onset (NaN if stable)."""
     data, attrs = read_h5(path)
     t = np.asarray(data["t"])
-    found = dict(zip(("E_max", "t"), peak(t, data["E_mesh"], window), strict=True))
+    found = dict(zip(("E_max", "t"), refined_peak(t, data["E_mesh"], window), strict=True))
     if "E_est" in data:
-        found |= dict(zip(("E_est_max", "t_est"), peak(t, data["E_est"], window), strict=True))
+        found |= dict(zip(("E_est_max", "t_est"), refined_peak(t, data["E_est"], window),
+                          strict=True))
     ends_after = t[-1] >= window - 1e-9 * window
     found[window_field(window)] = float(np.interp(window, t, data["E_mesh"])) if ends_after \
         else math.nan
     found["onset"] = float(attrs["onset"])
-    found["sample_interval"] = float(np.median(np.diff(t))) if t.size > 1 else math.nan
     return found
 
 
@@ -105,21 +104,15 @@ def run_studies(members: Mapping[str, list[str]], window: float
 
 def production_uncertainty(members: Mapping[str, list[str]], window: float
                            ) -> dict[str, dict[str, float]]:
-    """{field: {'grid', 'dt', 'total'}} for the production run of one run's studies.
-
-    The total adds the two parts (a bound: they need not be independent).  For the peak times
-    it adds one sample interval too: the continuous peak lies within one sample of the
-    sampled one, whatever the discretisation.
-    """
+    """{field: {'grid', 'dt', 'total'}} for the production run of one run's studies; the
+    total adds the two parts (a bound: they need not be independent)."""
     production = members["production"][0]
     studies = run_studies(members, window)
     h = {kind: _resolution(production, kind)[0] for kind in STUDY_KINDS}
-    interval = run_values(production, window)["sample_interval"]
     out = {}
     for field in studies["grid"]:
         parts = {kind: studies[kind][field].uncertainty(h[kind]) for kind in STUDY_KINDS}
-        parts["total"] = parts["grid"] + parts["dt"] + (interval if field in TIME_FIELDS else 0)
-        out[field] = parts
+        out[field] = parts | {"total": parts["grid"] + parts["dt"]}
     return out
 
 
@@ -144,11 +137,11 @@ def table3_values(published: Mapping, runs: Mapping[str, str], window: float
         members = grouped[name]
         found = run_values(members["production"][0], window)
         errors = production_uncertainty(members, window) if members["grid"] else {}
-        fields = {f: float(row[f]) for f in PEAK_FIELDS if f in row}
+        fields = {f: row[f] for f in PEAK_FIELDS if f in row}  # as printed (tables.half_unit)
         if row.get("unstable"):
-            fields["onset"] = float(published["nonlinear_text"][ONSET_PAPER])
+            fields["onset"] = published["nonlinear_text"][ONSET_PAPER]
             if float(row["t"]) >= window:
-                fields[window_field(window)] = float(row["E_max"])
+                fields[window_field(window)] = row["E_max"]
         for field, value in fields.items():
             paper[f"{prefix}.{field}"] = value
             reproduced[f"{prefix}.{field}"] = found.get(field, math.nan)
@@ -167,10 +160,11 @@ TABLE3_NOTES = (
     "u grid, u dt: discretisation uncertainty of the production run from three grids and three "
     "time steps (Richardson extrapolation, observed order clamped to [{lo:g}, {hi:g}], "
     "safety factor {fs:g}; the spread of the three where they are not monotone). "
-    "u total = u grid + u dt, plus one sample interval ({dt:g}) for the peak times. "
-    "The onset (sustained exponential growth of E or of the wall velocity) comes from the "
-    "production run alone: the studies stop at t = {window:g}. "
-    "|Δ| > u: the reproduced value differs from the paper's by more than u total."
+    "u total = u grid + u dt. Peaks lie between samples (the quadratic through the largest "
+    "sample and its neighbours). paper ±: half a unit in the last digit the paper prints. "
+    "|Δ| > u: the reproduced value differs from the paper's by more than u total and "
+    "paper ± together. The onset (sustained exponential growth of E or of the wall "
+    "velocity) comes from the production run alone: the studies stop at t = {window:g}."
 )
 
 
@@ -213,10 +207,7 @@ def write_convergence_table(rows: list[dict], csv_path: str, md_path: str, windo
     write_text(md_path, "\n".join(md) + "\n")
 
 
-def table3_notes(runs: Mapping[str, str], window: float) -> str:
+def table3_notes(window: float) -> str:
     """The Markdown note under Table 3, with the numbers it states."""
-    production = next(iter(group_runs(runs).values()))["production"][0]
-    interval = run_values(production, window)["sample_interval"]
-    return TABLE3_NOTES.format(lo=ORDER_RANGE[0], hi=ORDER_RANGE[1], fs=SAFETY, dt=interval,
-                               window=window)
+    return TABLE3_NOTES.format(lo=ORDER_RANGE[0], hi=ORDER_RANGE[1], fs=SAFETY, window=window)
 

@@ -12,7 +12,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from .artefacts import load_model, provenance, read_h5, save_model, write_h5
 from .atomic import write_text
@@ -35,6 +34,7 @@ from .readings import reading_rows, readings_csv, readings_markdown
 from .synthesis import lqe, lqr
 from .tables import (
     comparison_rows,
+    load_published,
     table1_values,
     table2_values,
     text_rows,
@@ -182,7 +182,7 @@ def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, outp
 
 
 def _published(path: str) -> dict:
-    return yaml.safe_load(Path(path).read_text())
+    return load_published(Path(path).read_text())
 
 
 def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str,
@@ -286,7 +286,7 @@ def table3_stage(published: str, csv_path: str, md_path: str, window: float,
     named as in cfd_tables)."""
     rows = table3_rows(_published(published), runs, window)
     write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
-                f"{window:g}", notes=table3_notes(runs, window))
+                f"{window:g}", notes=table3_notes(window))
 
 
 def cfd_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:

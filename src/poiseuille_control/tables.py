@@ -13,6 +13,7 @@ import os
 from collections.abc import Mapping
 
 import numpy as np
+import yaml
 
 from .artefacts import read_h5
 from .atomic import write_text
@@ -22,7 +23,52 @@ from .linsim import peak, peak_index
 COLUMNS = ("quantity", "paper", "reproduced", "rel_error", "reading")
 # Table 3 (issue 11): the discretisation uncertainty of each reproduced value, from the
 # grid and time-step studies (cfd_tables), and whether |reproduced - paper| exceeds it.
-UNCERTAINTY_COLUMNS = ("u_grid", "u_dt", "u_total", "exceeds")
+UNCERTAINTY_COLUMNS = ("u_grid", "u_dt", "u_total", "paper_rounding", "exceeds")
+
+
+class PrintedFloat(float):
+    """A published number that keeps the text it was printed as (its digits)."""
+
+    text: str
+
+
+class PrintedInt(int):
+    """An integer published number that keeps its text."""
+
+    text: str
+
+
+class _PublishedLoader(yaml.SafeLoader):
+    """SafeLoader whose numbers remember their printed text (see :func:`half_unit`)."""
+
+
+def _printed(kind):
+    def construct(loader, node):
+        value = kind(getattr(yaml.SafeLoader, f"construct_yaml_{kind.__base__.__name__}")(
+            loader, node))
+        value.text = node.value
+        return value
+    return construct
+
+
+_PublishedLoader.add_constructor("tag:yaml.org,2002:float", _printed(PrintedFloat))
+_PublishedLoader.add_constructor("tag:yaml.org,2002:int", _printed(PrintedInt))
+
+
+def load_published(text: str) -> dict:
+    """published.yaml, with each number carrying the digits the paper printed."""
+    return yaml.load(text, Loader=_PublishedLoader)  # a SafeLoader: no arbitrary objects
+
+
+def half_unit(value: float) -> float:
+    """Half a unit in the last digit the paper printed ('1.10e-5' -> 5e-8, '378.6' -> 0.05,
+    '600' -> 0.5); 0 for a number that does not remember its text."""
+    text = getattr(value, "text", None)
+    if text is None:
+        return 0.0
+    mantissa, _, exponent = text.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 0.5 * 10.0 ** (int(exponent or 0) - decimals)
 
 _MATCHED = ("chosen by matching the published numbers; the literal readings are in "
             "table2_readings")
@@ -85,18 +131,20 @@ def comparison_rows(published: Mapping, reproduced: Mapping[str, float],
     """One row per published quantity, in the paper's order; missing reproductions are NaN.
 
     With ``uncertainty`` ({quantity: {'grid': u, 'dt': u, 'total': u}}, missing = NaN) each row
-    also has the UNCERTAINTY_COLUMNS.
+    also has the UNCERTAINTY_COLUMNS: the paper's own rounding (half a unit in its last printed
+    digit, :func:`half_unit`) and whether the gap exceeds u_total and that rounding together.
     """
     rows = []
-    for quantity, paper in flatten(published).items():
+    for quantity, printed in flatten(published).items():
         value = float(reproduced.get(quantity, math.nan))
-        paper = float(paper)
+        paper = float(printed)
         rel = (value - paper) / paper if paper != 0 and math.isfinite(value) else math.nan
         row = {"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel}
         if uncertainty is not None:
             u = uncertainty.get(quantity, {})
             row |= {f"u_{part}": float(u.get(part, math.nan)) for part in ("grid", "dt", "total")}
-            row["exceeds"] = exceeds(value, paper, row["u_total"])
+            row["paper_rounding"] = half_unit(printed)
+            row["exceeds"] = exceeds(value, paper, row["u_total"] + row["paper_rounding"])
         rows.append(row | {"reading": reading_of(quantity)})
     return rows
 
@@ -123,17 +171,17 @@ def _cell(text: str) -> str:
 def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
     """A Markdown table with a heading; ``notes`` go below it."""
     with_u = bool(rows) and "u_total" in rows[0]
-    u_head = " u grid | u dt | u total | \\|Δ\\| > u |" if with_u else ""
+    u_head = " u grid | u dt | u total | paper ± | \\|Δ\\| > u |" if with_u else ""
     lines = [f"### {title}", "",
              f"| quantity | paper | reproduced | rel. error |{u_head} reading |",
-             "|---|---:|---:|---:|" + ("---:|---:|---:|:---:|" if with_u else "") + "---|"]
+             "|---|---:|---:|---:|" + ("---:|---:|---:|---:|:---:|" if with_u else "") + "---|"]
     for row in rows:
         rel = row["rel_error"]
         rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
         paper = "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}"
         u_cells = ""
         if with_u:
-            u_cells = "".join(f" {_number(row[f'u_{p}'])} |" for p in ("grid", "dt", "total"))
+            u_cells = "".join(f" {_number(row[k])} |" for k in UNCERTAINTY_COLUMNS[:4])
             u_cells += f" {row['exceeds']} |"
         lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} "
                      f"|{u_cells} {_cell(row.get('reading', ''))} |")
