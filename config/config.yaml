@@ -71,7 +71,7 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
   scaling:                   # worst (alpha, beta) against R: grid maximum, then L-BFGS-B
     reynolds: [500, 625, 775, 965, 1200, 1500, 1850, 2300, 2900, 3600, 4500, 5500]
     lqr_supercritical: [6000, 8000, 10000, 15000, 20000]   # LQR only (open loop unstable)
-    alpha: {start: 0.0, stop: 2.0, num: 9}
+    alpha: {start: 0.0, stop: 2.0, num: 17}   # 0.125 apart: the LQR optimum sits at alpha ~ 0.15-0.3
     beta: {start: 0.0, stop: 4.0, num: 9}
     r: 128.0
     # Closed-loop theta converges only like ~1/N at low R (LQR optimum at R = 500: 143.42 at

@@ -148,6 +148,25 @@ def test_optimal_above_the_critical_reynolds_number_is_a_one_line_error(capsys):
     assert "unstable at alpha = 1, beta = 0" in err and len(err.splitlines()) == 1
 
 
+def test_refinement_starts_from_every_large_grid_peak():
+    """A narrow tall peak between grid points beats a broad one sitting on a grid point."""
+    def theta(a, b):
+        return (1.0 - 0.01 * (a + b) + 30.0 * math.exp(-((a - 0.36) ** 2 + (b - 2.9) ** 2) / 0.005)
+                + 10.0 * math.exp(-((a - 1.5) ** 2 + (b - 1.0) ** 2) / 0.5))
+
+    def point(a, b):
+        return st.PointResult(theta(a, b), 1.0, -1.0, st.OK)
+
+    grid = st.compute_map(point, st.axis(0.0, 2.0, 9), st.axis(0.0, 4.0, 9))
+    peaks = st.grid_peaks(grid)
+    assert peaks[:2] == [(1.5, 1.0), (0.25, 3.0)]
+    single = st.refine_optimum(point, peaks[0])
+    best = st.refine_from_grid(point, grid)
+    assert single.point.theta < 11.0
+    assert best.point.theta == pytest.approx(theta(0.36, 2.9), rel=1e-6)
+    assert (best.alpha, best.beta) == pytest.approx((0.36, 2.9), abs=1e-3)
+
+
 @cache
 def _alpha0_optimum(R: float):
     # streamwise-constant waves (alpha = 0): beta alone is optimised

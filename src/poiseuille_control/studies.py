@@ -323,19 +323,38 @@ class Optimum:
 
 REFINE_OPTIONS = {"eps": 1e-6, "ftol": 1e-12, "gtol": 1e-7, "maxiter": 200}
 SNAP = 1e-5  # relative distance to a bound within which the optimum is moved onto it
+STARTS = 3  # grid peaks refined (theta(alpha, beta) has several local maxima under LQR)
+Bounds = Sequence[tuple[float, float | None]]
+QUADRANT: Bounds = ((0.0, None), (0.0, None))
+
+
+@dataclass(frozen=True)
+class Refined:
+    """A local maximiser of theta and how the search for it went."""
+
+    alpha: float
+    beta: float
+    point: PointResult
+    evaluations: int
+    success: bool
+    message: str
 
 
 def refine_optimum(point: PointFunction, start: tuple[float, float],
-                   bounds: Sequence[tuple[float, float | None]] = ((0.0, None), (0.0, None)),
-                   ) -> tuple[float, float, PointResult, int, bool, str]:
+                   bounds: Bounds = QUADRANT) -> Refined:
     """Maximise log theta from ``start`` with L-BFGS-B (finite-difference gradient).
 
     A coordinate whose bounds are equal stays fixed (e.g. alpha = 0).  Unstable or failed
-    points count as theta = 1 (no growth) so the search turns away from them.
+    points count as theta = 1 (no growth) so the search turns away from them.  The result is
+    never worse than the start.
     """
     calls = [0]
     free = [i for i, (lo, hi) in enumerate(bounds) if hi is None or hi > lo]
     x_full = np.array(start, dtype=float)
+
+    def evaluate(x: NDArray) -> PointResult:
+        calls[0] += 1
+        return point(float(x[0]), float(x[1])) if x.any() else EXCLUDED_POINT
 
     def full(x: NDArray) -> NDArray:
         y = x_full.copy()
@@ -343,42 +362,59 @@ def refine_optimum(point: PointFunction, start: tuple[float, float],
         return y
 
     def objective(x: NDArray) -> float:
-        calls[0] += 1
-        a, b = full(x)
-        if a == 0 and b == 0:
-            return 0.0
-        p = point(float(a), float(b))
+        p = evaluate(full(x))
         return -math.log(p.theta) if p.status == OK and p.theta > 0 else 0.0
 
+    start_point = evaluate(x_full)
     if not free:
-        best = point(*start)
-        return start[0], start[1], best, 1, True, "no free coordinate"
+        return Refined(start[0], start[1], start_point, calls[0], True, "no free coordinate")
     result = minimize(objective, x_full[free], method="L-BFGS-B",
                       bounds=[bounds[i] for i in free], options=REFINE_OPTIONS)
     x = full(result.x)
+    best = evaluate(x)
     # L-BFGS-B stops a finite-difference step short of an optimum on a bound (alpha = 0 for
     # the open loop): snap to the bound where that is not worse.
-    best = point(float(x[0]), float(x[1]))
     for i in free:
         lo = bounds[i][0]
         if lo is not None and x[i] != lo and abs(x[i] - lo) <= SNAP * max(1.0, abs(x[i])):
             y = x.copy()
             y[i] = lo
-            snapped = point(float(y[0]), float(y[1])) if y.any() else EXCLUDED_POINT
-            calls[0] += 1
-            if snapped.status == OK and snapped.theta >= best.theta - 1e-12 * best.theta:
+            snapped = evaluate(y)
+            if snapped.status == OK and snapped.theta >= best.theta * (1 - 1e-12):
                 x, best = y, snapped
-    a, b = x
-    start_point = point(*start)
-    if not (best.status == OK and best.theta >= start_point.theta):  # never worse than start
-        a, b, best = start[0], start[1], start_point
-    return float(a), float(b), best, calls[0] + 2, bool(result.success), str(result.message)
+    if not (best.status == OK and best.theta >= start_point.theta):
+        x, best = x_full, start_point
+    return Refined(float(x[0]), float(x[1]), best, calls[0], bool(result.success),
+                   str(result.message))
+
+
+def grid_peaks(data: dict, count: int = STARTS) -> list[tuple[float, float]]:
+    """Up to ``count`` local maxima of a map's finite theta (each at least as large as its
+    eight neighbours), largest first: the starting points of :func:`refine_from_grid`."""
+    theta = np.where(data["status"] == OK, data["theta"], -np.inf)
+    padded = np.pad(theta, 1, constant_values=-np.inf)
+    n_a, n_b = theta.shape
+    neighbours = [padded[1 + di: 1 + di + n_a, 1 + dj: 1 + dj + n_b]
+                  for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+    peak = np.isfinite(theta) & np.all([theta >= nb for nb in neighbours], axis=0)
+    order = np.argsort(-theta[peak], kind="stable")[:count]
+    i, j = np.nonzero(peak)
+    return [(float(data["alpha"][i[k]]), float(data["beta"][j[k]])) for k in order]
+
+
+def refine_from_grid(point: PointFunction, grid: dict, bounds: Bounds = QUADRANT,
+                     starts: int = STARTS) -> Refined:
+    """The best of :func:`refine_optimum` from each of the grid's largest peaks."""
+    runs = [refine_optimum(point, start, bounds) for start in grid_peaks(grid, starts)]
+    if not runs:
+        raise ValueError("no grid point has a finite theta")
+    best = max(runs, key=lambda run: run.point.theta)
+    return replace(best, evaluations=sum(run.evaluations for run in runs))
 
 
 def optimum(point: PointFunction, alphas: Sequence[float], betas: Sequence[float],
-            bounds: Sequence[tuple[float, float | None]] = ((0.0, None), (0.0, None)),
-            logger: logging.Logger | None = None) -> Optimum:
-    """The worst (alpha, beta) for ``point``: the grid maximum, refined by L-BFGS-B.
+            bounds: Bounds = QUADRANT, logger: logging.Logger | None = None) -> Optimum:
+    """The worst (alpha, beta) for ``point``: the grid's peaks, refined by L-BFGS-B.
 
     Raises :class:`UnstableSystemError` naming a point where theta is infinite (above the
     critical Reynolds number the open-loop optimum does not exist).
@@ -391,12 +427,9 @@ def optimum(point: PointFunction, alphas: Sequence[float], betas: Sequence[float
             f"unstable at alpha = {grid['alpha'][i]:g}, beta = {grid['beta'][j]:g} "
             f"(max Re(lambda) = {grid['growth_rate'][i, j]:.4g}): theta is infinite there"
         )
-    if not np.any(grid["status"] == OK):
-        raise ValueError("no grid point has a finite theta")
-    a0, b0, _, _ = map_maximum(grid)
-    a, b, best, calls, success, message = refine_optimum(point, (a0, b0), bounds)
-    return Optimum(a, b, best.theta, best.t_max, grid, grid["theta"].size + calls, success,
-                   message)
+    best = refine_from_grid(point, grid, bounds)
+    return Optimum(best.alpha, best.beta, best.point.theta, best.point.t_max, grid,
+                   grid["theta"].size + best.evaluations, best.success, best.message)
 
 
 @dataclass(frozen=True)
@@ -413,10 +446,11 @@ def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
                       r: float | None = None, logger: logging.Logger | None = None,
                       final_grid: bool = False) -> ScalingPoint:
     """:func:`optimum` at the smallest candidate N whose optimal theta changes by at most
-    ``tolerance`` at the next candidate; the search is refined again from the previous
-    optimum whenever N grows.  Unstable grid points are allowed (LQR above Rc), and counted:
-    on the grid of the first candidate N, or with ``final_grid`` on the grid evaluated again
-    at the N chosen (so that "every pair stabilised" is a statement at that N).
+    ``tolerance`` at the next candidate.  The grid is evaluated at the first N only; each
+    larger N refines again from the previous optimum.  Unstable grid points are allowed
+    (LQR above Rc), and counted: on the grid of the first candidate N, or with
+    ``final_grid`` on the grid evaluated again at the N chosen (so that "every pair
+    stabilised" is a statement at that N).
     """
     logger = logger or log
     candidates = sorted(int(n) for n in candidates)
@@ -424,15 +458,16 @@ def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
     opt: Optimum | None = None
     for i, N in enumerate(candidates[:-1]):
         point = point_function(system, reynolds, N, r)
-        if opt is None:
+        if opt is None:  # the grid's peaks at the first N, then the optimum found
             grid = compute_map(point, alphas, betas, logger)
-            if not np.any(grid["status"] == OK):
-                raise ValueError(f"{system} at R = {reynolds:g}: no grid point is finite")
-            a0, b0, _, _ = map_maximum(grid)
+            found = refine_from_grid(point, grid)
+            calls = grid["theta"].size + found.evaluations
         else:
-            grid, a0, b0 = opt.grid, opt.alpha, opt.beta
-        a, b, best, calls, success, message = refine_optimum(point, (a0, b0))
-        opt = Optimum(a, b, best.theta, best.t_max, grid, calls, success, message)
+            grid = opt.grid
+            found = refine_optimum(point, (opt.alpha, opt.beta))
+            calls = opt.evaluations + found.evaluations
+        a, b, best = found.alpha, found.beta, found.point
+        opt = Optimum(a, b, best.theta, best.t_max, grid, calls, found.success, found.message)
         check = point_function(system, reynolds, candidates[i + 1], r)(a, b)
         values.append([best.theta, check.theta])
         changes.append(relative_change([best.theta], [check.theta]))

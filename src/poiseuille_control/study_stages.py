@@ -41,7 +41,7 @@ from .studies import (
     parse_axis_label,
     point_function,
     power_law,
-    refine_optimum,
+    refine_from_grid,
     stable_range,
 )
 
@@ -130,11 +130,11 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
     datasets |= {"grid_maximum/alpha": a_max, "grid_maximum/beta": b_max,
                  "grid_maximum/theta": theta_max, "grid_maximum/t_max": t_max}
     if not np.any(data["status"] == UNSTABLE):
-        point = point_function(system, float(reynolds), N, r)
-        a, b, best, calls, success, _ = refine_optimum(point, (a_max, b_max))
-        datasets |= {"optimum/alpha": a, "optimum/beta": b, "optimum/theta": best.theta,
-                     "optimum/t_max": best.t_max, "optimum/evaluations": calls,
-                     "optimum/converged": success}
+        best = refine_from_grid(point_function(system, float(reynolds), N, r), data)
+        datasets |= {"optimum/alpha": best.alpha, "optimum/beta": best.beta,
+                     "optimum/theta": best.point.theta, "optimum/t_max": best.point.t_max,
+                     "optimum/evaluations": best.evaluations,
+                     "optimum/converged": best.success}
     columns = ["alpha", "beta", "theta", "t_max", "growth_rate", "status"]
     ratio = None
     if open_loop is not None:
