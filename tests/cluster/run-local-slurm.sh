@@ -256,7 +256,9 @@ N_LOGS=$(find .snakemake/slurm_logs -name '*.log' -type f | wc -l)
 [[ ${TARGETS[*]} == "${DEFAULT_TARGETS[*]}" || ${TARGETS[*]} == all ]] || {
     say "$N_DONE SLURM jobs COMPLETED"; STATUS=PASS; exit 0; }
 for rule in model lqr cfd_run study_map_resolution growth_map_chunk growth_map; do
+    # rule_<rule>/<wildcards>/<jobid>.log, or rule_<rule>/<jobid>.log for a rule without
     compgen -G ".snakemake/slurm_logs/rule_$rule/*/*.log" >/dev/null \
+        || compgen -G ".snakemake/slurm_logs/rule_$rule/*.log" >/dev/null \
         || die "no SLURM log for rule $rule"
 done
 compgen -G ".snakemake/slurm_logs/group_report_linear*/*.log" >/dev/null \
