@@ -33,10 +33,10 @@ def _mark_points(ax, d: dict) -> None:
                        linewidths=1.0)
     if "optimum/theta" in d:
         ax.plot(float(d["optimum/alpha"]), float(d["optimum/beta"]), "w*", ms=14, mec="k",
-                label=f"optimum θ = {float(d['optimum/theta']):.4g} at "
+                clip_on=False, zorder=5, label=f"optimum θ = {float(d['optimum/theta']):.4g} at "
                       f"(α, β) = ({float(d['optimum/alpha']):.3g}, "
                       f"{float(d['optimum/beta']):.4g})")
-    ax.plot(*case, "ko", mfc="none", ms=9, mew=1.5,
+    ax.plot(*case, "ko", mfc="none", ms=9, mew=1.5, clip_on=False, zorder=6,
             label=f"paper's point (α, β) = ({case[0]:g}, {case[1]:g})")
     ax.set_xlabel("streamwise wavenumber α")
     ax.set_ylabel("spanwise wavenumber β")
@@ -162,7 +162,11 @@ def robustness_figure(data: dict, stem) -> None:
     R = d["reynolds"]
     for key, name, style in (("lqr", "LQR", "o-"), ("lqg", "LQG", "s-")):
         lo, hi = ranges.get(key, [np.nan, np.nan])
-        rng = f"stable for {lo:.5g} ≤ R ≤ {hi:.5g}" if np.isfinite(lo) else "unstable at R_d"
+        if np.isfinite(lo):  # an end at the first or last sample: stable at least that far
+            rng = (f"stable for {'R ≤ ' if lo <= R.min() else ''}{lo:.5g} to "
+                   f"{'R ≥ ' if hi >= R.max() else ''}{hi:.5g}")
+        else:
+            rng = "unstable at the design R"
         ax0.plot(R, d[f"{key}_growth"], style, ms=4, label=f"{name}: {rng}")
         theta = np.where(np.isfinite(d[f"{key}_theta"]), d[f"{key}_theta"], np.nan)
         ax1.semilogy(R, theta, style, ms=4, label=f"{name}: θ (worst initial state"
