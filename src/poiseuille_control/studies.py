@@ -380,7 +380,8 @@ def refine_optimum(point: PointFunction, start: tuple[float, float],
             y = x.copy()
             y[i] = lo
             snapped = evaluate(y)
-            if snapped.status == OK and snapped.theta >= best.theta * (1 - 1e-12):
+            # (1e-9: the noise of theta from the golden-section search in t)
+            if snapped.status == OK and snapped.theta >= best.theta * (1 - 1e-9):
                 x, best = y, snapped
     if not (best.status == OK and best.theta >= start_point.theta):
         x, best = x_full, start_point
