@@ -270,8 +270,8 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("lqr.weight", 1.0, "lqr: Additional properties"),
     ("N.production", 4, "N.production: 4 is less than"),
     ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
-    ("published", "../shared/paper/published.yaml",
-     "published: '../shared/paper/published.yaml' lies outside the checkout"),
+    ("published", "../elsewhere/published.yaml",
+     "published: '../elsewhere/published.yaml' lies outside the checkout"),
     ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
     # issue 9 item 3: values the schema accepts but that make nonsense
     ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),

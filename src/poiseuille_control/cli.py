@@ -52,13 +52,21 @@ def _positive_float(name: str):
     return parse
 
 
+def _integer(name: str, minimum: int):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {minimum}, got {value}")
+        return value
+
+    return parse
+
+
 def _discretisation(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"N must be an integer, got {text!r}") from None
-    if value < 8:
-        raise argparse.ArgumentTypeError(f"N must be >= 8, got {value}")
+    value = _integer("N", 8)(text)
     if value > N_MAX:
         raise argparse.ArgumentTypeError(
             f"N must be <= {N_MAX} (the cost grows as N^3; N = 400 takes about a minute), "
@@ -139,16 +147,6 @@ def _error(err: BaseException) -> str:
     return text or type(err).__name__
 
 
-def _grid_points(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"grid must be an integer, got {text!r}") from None
-    if value < 2:
-        raise argparse.ArgumentTypeError(f"grid must be >= 2, got {value}")
-    return value
-
-
 def _add_optimal_parser(sub) -> None:
     """``optimal``: the worst (alpha, beta) at one R (grid maximum refined by L-BFGS-B)."""
     optimal = sub.add_parser("optimal", help="wavenumber pair of the largest theta at R")
@@ -158,7 +156,7 @@ def _add_optimal_parser(sub) -> None:
     optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
     optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)
     optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
-    optimal.add_argument("--grid", type=_grid_points, default=9,
+    optimal.add_argument("--grid", type=_integer("grid", 2), default=9,
                          help="points per axis of the starting grid (from 0 to the maximum)")
     optimal.add_argument("--json", action="store_true", help="print JSON")
 
