@@ -329,10 +329,11 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray) -> WeakForms
         + 1j * alpha * d2U * integral(psi[0], V[0])
         + integral(psi[2] - k2 * psi[0], laplacian) / R
     )
-    sq_mass = integral(chi[0], H[0])[:, layout.vorticity]
+    eta_mass = integral(chi[0], H[0])
+    sq_mass = eta_mass[:, layout.vorticity]
     sq_rhs = (
         -1j * alpha * integral(chi[0], H[0], U)
-        - (integral(chi[1], H[1]) + k2 * integral(chi[0], H[0])) / R
+        - (integral(chi[1], H[1]) + k2 * eta_mass) / R
         - 1j * beta * integral(chi[0], V[0], dU)
     )
     return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes)
