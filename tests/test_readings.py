@@ -3,7 +3,8 @@
 import numpy as np
 
 from poiseuille_control.model import FlowParameters
-from poiseuille_control.readings import reading_rows, readings_csv, readings_markdown
+from poiseuille_control.readings import reading_rows, readings_markdown
+from poiseuille_control.tables import to_csv
 
 PUBLISHED = {"ol_lqe_theta_est": 4235.73, "lqg_theta": 937.0, "lqg_lqe_theta_est": 729.3}
 
@@ -25,5 +26,5 @@ def test_every_reading_is_a_row_and_one_is_the_default():
     err = {(r["discretisation"], r["measurement"], r["quantity"]): r["reproduced"]
            for r in rows if r["theta_est"] == "E_error"}
     assert all(not np.isclose(est[k], err[k], rtol=1e-3) for k in est)
-    assert readings_csv(rows).count("\n") == len(rows) + 1
+    assert to_csv(rows).count("\n") == len(rows) + 1
     assert "default" in readings_markdown(rows, "t")

@@ -30,7 +30,7 @@ from .linsim import (
 )
 from .model import FlowParameters, build_model
 from .modes import modal_analysis
-from .readings import reading_rows, readings_csv, readings_markdown
+from .readings import reading_rows, readings_markdown
 from .synthesis import lqe, lqr
 from .tables import (
     comparison_rows,
@@ -39,6 +39,7 @@ from .tables import (
     table2_values,
     text_rows,
     text_values,
+    to_csv,
     write_table,
 )
 
@@ -210,7 +211,7 @@ def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: fl
                         int(N)), r, s, process_noise, dt, t_end,
                         {"discretisation": discretisation, "measurement": measurement,
                          "theta_est": theta_est})
-    write_text(csv_path, readings_csv(rows))
+    write_text(csv_path, to_csv(rows))
     write_text(md_path, readings_markdown(
         rows, "Table 2 estimator entries under each reading (linear simulation)"))
 

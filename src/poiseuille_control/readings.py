@@ -9,8 +9,6 @@ LQG theta_Est) for each combination, so the adopted reading is shown beside the 
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from collections.abc import Mapping, Sequence
 
@@ -78,15 +76,6 @@ def reading_rows(published: Mapping[str, float], params: FlowParameters, r: floa
                     "rel_error": (value - paper) / paper if math.isfinite(value) else math.nan,
                 })
     return rows
-
-
-def readings_csv(rows: list[dict]) -> str:
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
-    return buffer.getvalue()
 
 
 def readings_markdown(rows: list[dict], title: str) -> str:
