@@ -24,10 +24,10 @@ from poiseuille_control.cfd import fields_from_profiles, make_grid, run_simulati
 def main() -> None:
     """Run the benchmark and print the timings."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--ny", type=int, default=96)
-    parser.add_argument("--nz", type=int, default=32)
+    parser.add_argument("--ny", type=int, default=192)
+    parser.add_argument("--nz", type=int, default=96)
     parser.add_argument("--stretching", type=float, default=2.0)
-    parser.add_argument("--dt", type=float, default=0.5)  # config.yaml cfd.dt
+    parser.add_argument("--dt", type=float, default=1.0)  # config.yaml cfd.dt
     parser.add_argument("--sample-every", type=int, default=1)
     parser.add_argument("--t-end", type=float, default=1000.0)
     parser.add_argument("--reynolds", type=float, default=5000.0)

@@ -1,4 +1,5 @@
-"""Run every benchmark in this folder (``make bench``)."""
+"""Run every benchmark in this folder (``make bench``), then the stage and CFD timings of the
+last workflow run (``stage_times.py``: run ``make paper`` first)."""
 
 import subprocess
 import sys
@@ -6,6 +7,6 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 
-for script in ("bench_linear.py", "bench_cfd.py", "bench_studies.py"):
+for script in ("bench_linear.py", "bench_cfd.py", "bench_studies.py", "stage_times.py"):
     print(f"== {script}", flush=True)
     subprocess.run([sys.executable, str(HERE / script)], check=True)

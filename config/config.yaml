@@ -42,24 +42,27 @@ modes:
   n_modes: 25
 
 cfd:                         # non-linear finite-volume runs (section 6.7, Table 3)
-  grid: {ny: 96, nz: 32, stretching: 2.0}
-  dt: 0.5                    # second order in time: every Table 3 peak within 1.6e-4 of dt = 0.05
-  t_end: 1000.0              # the paper's figures; LQG 10^4 E_0 is flagged unstable from t = 693 (onset)
-  table_window: 600.0        # Table 3: max over t < 600 (<= t_end and convergence.t_end)
-  sample_every: 1            # history every 0.5 time units
+  # The production grid and dt are the finest members of the convergence studies below,
+  # chosen from them (issue 11): every Table 3 peak within 0.5 % of its extrapolated value.
+  grid: {ny: 192, nz: 96, stretching: 2.0}
+  dt: 1.0                    # second order in time; the dt error is < 0.1 % of every peak
+  t_end: 1000.0              # the paper's figures; LQG 10^4 E_0 is flagged unstable by its onset
+  table_window: 600.0        # Table 3: max over t < 600 (<= t_end)
+  sample_every: 1            # history every time unit
   checkpoint_every: 200
   blowup_energy: 1.0         # E above this (laminar base flow: 4/15) = unstable
   runs:
     ol: [1, 5625, 10000]
     lqr: [1, 10000]
     lqg: [1, 5625, 10000]
-  convergence:               # issue 11: every Table 3 run to table_window on three grids (coarse,
-                             # cfd.grid, fine; at cfd.dt) and three time steps (cfd.dt and these;
-                             # on cfd.grid); the production run is a member of both
-    grids:                   # 1/sqrt(ny nz) shrinks by sqrt(2) per level: 64 x 24, 96 x 32, 128 x 48
-      coarse: {ny: 64, nz: 24, stretching: 2.0}
-      fine: {ny: 128, nz: 48, stretching: 2.0}
-    dt: [0.25, 0.125]        # dt/2, dt/4; each divides cfd.dt (the samples stay 0.5 apart)
+  convergence:               # issue 11: every Table 3 run to table_window on two more grids of
+                             # cfd.grid's family (at cfd.dt) and at two more time steps (on
+                             # cfd.grid); the production run is the third member of both
+    grids:                   # h = 1/sqrt(ny nz) grows by 1.5 and 2: 192 x 96 -> 128 x 64, 96 x 48
+      - {ny: 128, nz: 64, stretching: 2.0}
+      - {ny: 96, nz: 48, stretching: 2.0}
+    dt: [1.5, 2.0]           # coarser than cfd.dt: cheap; dt = 4 destabilises the LQG loop
+    to_t_end: [lqg_m10000]   # these runs' members go on to cfd.t_end: the onset's uncertainty
 
 studies:                     # beyond the paper: `make studies` (not part of `make paper`)
   tolerance: 1.0e-4          # N = smallest candidate whose theta agrees with the next one's

@@ -54,10 +54,11 @@ cfd:
     lqr: [1, 10000]
     lqg: [1, 5625, 10000]
   convergence:               # tiny: the test suite runs these for all 8 runs
-    grids:
-      coarse: {ny: 24, nz: 8, stretching: 2.0}   # ny < 24 blows the LQG 1e4 E0 run up
-      fine: {ny: 32, nz: 12, stretching: 2.0}
-    dt: [0.25, 0.125]
+    grids:                   # one coarser and one finer (the paper's config: both coarser)
+      - {ny: 24, nz: 8, stretching: 2.0}   # ny < 24 blows the LQG 1e4 E0 run up
+      - {ny: 32, nz: 12, stretching: 2.0}
+    dt: [0.25, 1.0]          # one finer, one coarser
+    to_t_end: [lqg_m10000]
 
 studies:
   tolerance: 1.0e-2            # coarse: the LQR theta converges slowly in N at R = 2000

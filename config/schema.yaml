@@ -146,17 +146,19 @@ properties:
         required: [grids, dt]
         properties:
           grids:
-            type: object
-            additionalProperties: false
-            required: [coarse, fine]
-            properties:
-              coarse: {$ref: "#/definitions/grid"}
-              fine: {$ref: "#/definitions/grid"}
+            type: array
+            items: {$ref: "#/definitions/grid"}
+            minItems: 2
+            maxItems: 2
           dt:
             type: array
             items: {$ref: "#/definitions/positive"}
             minItems: 2
             maxItems: 2
+            uniqueItems: true
+          to_t_end:
+            type: array
+            items: {type: string, pattern: "^(ol|lqr|lqg)_m[0-9]+$"}
             uniqueItems: true
   studies:
     type: object

@@ -19,7 +19,7 @@ from poiseuille_control.runnames import run_name, study_input
 
 WINDOW = 600.0
 PRODUCTION = {"ny": 96, "nz": 32, "dt": 0.5}
-GRIDS = {"coarse": (64, 24), "fine": (128, 48)}
+GRIDS = ((64, 24), (128, 48))  # one coarser, one finer than PRODUCTION
 DTS = (0.25, 0.125)
 EXACT = 0.02        # the converged peak energy of the synthetic runs
 A_GRID, A_DT = 3.0, 1e-3   # error = A_GRID h^2 + A_DT dt^2 (second order in both)
@@ -41,22 +41,27 @@ def write_run(path, ny, nz, dt, t_end=WINDOW, onset=math.nan, estimator=True, ri
     return str(path)
 
 
-def run_family(tmp_path, name, **kwargs):
-    """The production run of ``name`` (to t = 1000) and its four study members (to 600)."""
-    p = PRODUCTION
+def run_family(tmp_path, name, production=PRODUCTION, grids=GRIDS, dts=DTS, onset=math.nan,
+               member_onsets=None, member_t_end=WINDOW, **kwargs):
+    """The production run of ``name`` (to t = 1000, with ``onset``) and its four study
+    members (to ``member_t_end``; onsets ``member_onsets``, grid members first, else NaN)."""
+    p = production
     runs = {name: write_run(tmp_path / f"{name}.h5", p["ny"], p["nz"], p["dt"], t_end=1000.0,
-                            **kwargs)}
-    for level, (ny, nz) in GRIDS.items():
-        runs[study_input(name, "grid", level)] = write_run(
-            tmp_path / f"{name}_grid_{level}.h5", ny, nz, p["dt"], **kwargs)
-    for i, dt in enumerate(DTS):
+                            onset=onset, **kwargs)}
+    onsets = iter(member_onsets or [math.nan] * 4)
+    for i, (ny, nz) in enumerate(grids):
+        runs[study_input(name, "grid", i)] = write_run(
+            tmp_path / f"{name}_grid_{i}.h5", ny, nz, p["dt"], t_end=member_t_end,
+            onset=next(onsets), **kwargs)
+    for i, dt in enumerate(dts):
         runs[study_input(name, "dt", i)] = write_run(
-            tmp_path / f"{name}_dt_{i}.h5", p["ny"], p["nz"], dt, **kwargs)
+            tmp_path / f"{name}_dt_{i}.h5", p["ny"], p["nz"], dt, t_end=member_t_end,
+            onset=next(onsets), **kwargs)
     return runs
 
 
 def test_names_group_into_production_and_studies(tmp_path):
-    runs = {"ol_m1": "a", study_input("ol_m1", "grid", "fine"): "b",
+    runs = {"ol_m1": "a", study_input("ol_m1", "grid", 1): "b",
             study_input("ol_m1", "dt", 0): "c", "lqr_m1": "d"}
     grouped = group_runs(runs)
     assert grouped["ol_m1"] == {"production": ["a"], "grid": ["b"], "dt": ["c"]}
@@ -82,6 +87,17 @@ def test_second_order_errors_give_the_gci_of_the_production_run(tmp_path):
     assert u["total"] > true_error  # the estimate covers the actual error
     # a peak time that does not move with the discretisation has no uncertainty
     assert found["t"] == {"grid": 0.0, "dt": 0.0, "total": 0.0}
+
+
+def test_a_production_run_finest_in_both_studies_gets_the_gci_of_the_finest(tmp_path):
+    # the paper's configuration: both grids and both time steps coarser than production
+    p = {"ny": 192, "nz": 96, "dt": 1.0}
+    runs = run_family(tmp_path, "ol_m1", production=p, grids=((128, 64), (96, 48)),
+                      dts=(1.5, 2.0))
+    u = production_uncertainty(group_runs(runs)["ol_m1"], WINDOW)["E_max"]
+    assert u["grid"] == pytest.approx(SAFETY * A_GRID * effective_spacing(192, 96) ** 2,
+                                      rel=1e-6)
+    assert u["dt"] == pytest.approx(SAFETY * A_DT * 1.0**2, rel=1e-6)
 
 
 def test_table3_rows_say_whether_the_paper_lies_outside_the_uncertainty(tmp_path):
@@ -119,6 +135,25 @@ def test_an_unstable_run_is_reported_by_onset_and_by_its_energy_at_the_window_en
     assert at_end["reproduced"] == pytest.approx(peak_energy(96, 32, 0.5))
     assert at_end["u_grid"] > 0 and at_end["exceeds"] == "yes"
     assert "LQG.m10000.unstable" not in rows
+    # the members stop at the window, before the onset: it has no uncertainty
+    assert math.isnan(onset["u_total"])
+
+
+def test_members_that_run_past_the_onset_give_it_an_uncertainty(tmp_path):
+    published = {"table3": [{"system": "LQG", "E0_multiple": 10000, "E_max": 0.0312, "t": 600,
+                             "unstable": True}],
+                 "nonlinear_text": {"onset_erratic": 720}}
+    # onsets: grid (64 x 24, 128 x 48), then dt (0.25, 0.125); production 693.5
+    runs = run_family(tmp_path, "lqg_m10000", onset=693.5, rising=True, member_t_end=1000.0,
+                      member_onsets=[701.5, 690.0, 693.0, 693.375])
+    onset = {r["quantity"]: r for r in table3_rows(published, runs, WINDOW)}["LQG.m10000.onset"]
+    assert onset["u_grid"] > 0 and onset["u_dt"] > 0
+    assert onset["exceeds"] == ("yes" if 720 - 693.5 > onset["u_total"] + 0.5 else "no")
+    # a member that stays stable gives the onset no estimate
+    runs = run_family(tmp_path, "lqg_m10000", onset=693.5, rising=True, member_t_end=1000.0,
+                      member_onsets=[math.nan, 690.0, 693.0, 693.375])
+    onset = {r["quantity"]: r for r in table3_rows(published, runs, WINDOW)}["LQG.m10000.onset"]
+    assert math.isnan(onset["u_grid"]) and onset["u_dt"] > 0
 
 
 def test_without_studies_table3_has_no_uncertainty(tmp_path):
@@ -153,7 +188,7 @@ def test_the_convergence_table_lists_every_run_field_and_study(tmp_path):
 
 def test_a_member_that_blew_up_before_the_window_gives_no_estimate(tmp_path):
     runs = run_family(tmp_path, "lqg_m10000")
-    runs[study_input("lqg_m10000", "grid", "coarse")] = write_run(
+    runs[study_input("lqg_m10000", "grid", 0)] = write_run(
         tmp_path / "blown.h5", 64, 24, 0.5, t_end=65.0)
     u = production_uncertainty(group_runs(runs)["lqg_m10000"], WINDOW)
     assert all(math.isnan(u[f]["grid"]) and math.isnan(u[f]["total"]) for f in u)

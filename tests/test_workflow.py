@@ -288,10 +288,16 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
                                 "intervals cfd.dt * cfd.sample_every = 1"),
     # issue 11: the convergence studies
-    ("cfd.convergence.dt.1", 0.2, "cfd.convergence.dt.1: 0.2 does not divide cfd.dt = 0.5"),
+    ("cfd.convergence.dt.1", 0.5, "cfd.convergence.dt.1: 0.5 equals cfd.dt"),
+    ("cfd.convergence.dt.1", 0.7, "cfd.convergence.dt.1: 150 = cfd.table_window is not a "
+                                  "whole number of its sample intervals 0.7"),
     ("cfd.convergence.dt", [0.25], "cfd.convergence.dt: [0.25] is too short"),
-    ("cfd.convergence.grids.fine.ny", 20,
-     "cfd.convergence.grids.fine: 20 x 12 is not finer than cfd.grid = 24 x 12"),
+    ("cfd.convergence.grids.1.ny", 24,
+     "cfd.convergence.grids.1: 24 x 12 has as many cells as cfd.grid or the other member"),
+    ("cfd.convergence.grids.0.stretching", 1.0,
+     "cfd.convergence.grids.0.stretching: 1 differs from cfd.grid.stretching = 2"),
+    ("cfd.convergence.to_t_end", ["lqr_m5625"],
+     "cfd.convergence.to_t_end: 'lqr_m5625' is not one of cfd.runs"),
 ]
 
 

@@ -1,9 +1,10 @@
 """Table 3 (section 6.8) and the CFD convergence table, from the non-linear runs.
 
-Every Table 3 run has a grid study (a coarse grid, the production grid, a fine grid, at the
-production dt) and a time-step study (the production dt and two smaller ones, on the
-production grid), each run to Table 3's window (issue 11 item 2).  The production run is one
-member of both.  Each reproduced value carries the discretisation uncertainty of the
+Every Table 3 run has a grid study (the production grid and two more of its family, at the
+production dt) and a time-step study (the production dt and two more, on the production
+grid), each run to Table 3's window or beyond (issue 11 item 2).  The production run is one
+member of both; in the paper's configuration it is the finest of each, so the studies
+estimate the error of what the table reports (Roache's grid convergence index).  Each reproduced value carries the discretisation uncertainty of the
 production run estimated from the two studies (:mod:`.convergence`).
 
 Run artefacts are passed by name: ``'<system>_m<multiple>'`` (e.g. 'lqg_m10000') is the
@@ -79,8 +80,10 @@ def run_studies(members: Mapping[str, list[str]], window: float
                 ) -> dict[str, dict[str, Refinement]]:
     """{kind: {field: Refinement}} of one run from its grouped artefacts (group_runs)."""
     production = members["production"][0]
+    # the onset is studied where the production run has one; a member that stops before
+    # its own onset (or stays stable) gives no estimate
     fields = [f for f, v in run_values(production, window).items()
-              if f in PEAK_FIELDS or f.startswith("E(")]
+              if f in PEAK_FIELDS or f.startswith("E(") or (f == "onset" and math.isfinite(v))]
     studies: dict[str, dict[str, Refinement]] = {}
     for kind in STUDY_KINDS:
         paths = [production, *members[kind]]
@@ -164,7 +167,8 @@ TABLE3_NOTES = (
     "sample and its neighbours). paper ±: half a unit in the last digit the paper prints. "
     "|Δ| > u: the reproduced value differs from the paper's by more than u total and "
     "paper ± together. The onset (sustained exponential growth of E or of the wall "
-    "velocity) comes from the production run alone: the studies stop at t = {window:g}."
+    "velocity) has an uncertainty where the study members run past it "
+    "(cfd.convergence.to_t_end); the others stop at t = {window:g}."
 )
 
 

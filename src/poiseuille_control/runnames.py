@@ -16,7 +16,7 @@ def run_name(system: str, multiple: float) -> str:
 
 
 def study_input(run: str, kind: str, member: str | int) -> str:
-    """Input name of a study member: ``kind`` 'grid' (member 'coarse'/'fine') or 'dt'."""
+    """Input name of a study member: ``kind`` 'grid' or 'dt', ``member`` its index."""
     if kind not in STUDY_KINDS:
         raise ValueError(f"study kind must be one of {STUDY_KINDS}, got {kind!r}")
     return f"{run}{SEPARATOR}{kind}_{member}"

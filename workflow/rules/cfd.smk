@@ -23,7 +23,7 @@ rule cfd_run:
         grid=CFD["grid"],
     threads: 1
     resources:
-        runtime=scaled(30),  # minutes; ~40 s on the paper's 96 x 32 grid
+        runtime=scaled(30),  # minutes; ~7 s on the paper's 192 x 96 grid
         mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
@@ -33,30 +33,31 @@ rule cfd_run:
         "../scripts/stage.py"
 
 
-# Convergence studies (issue 11 item 2): every Table 3 run again, to Table 3's window, on the
-# coarse and fine grids (at cfd.dt) and at the smaller time steps (on cfd.grid); the
-# production run is the third member of both.  Members sample at the production run's times.
-STUDY_PARAMS = CFD_RUN_PARAMS | {"t_end": CFD["table_window"]}
+# Convergence studies (issue 11 item 2): every Table 3 run again, to Table 3's window (the
+# runs in cfd.convergence.to_t_end: to cfd.t_end, for their onset), on two more grids of
+# cfd.grid's family (at cfd.dt) and at two more time steps (on cfd.grid); the production run
+# is the third member of both.
+STUDY_PARAMS = CFD_RUN_PARAMS | {"t_end": study_t_end}
 
 
 rule cfd_grid_study:
     input:
         unpack(lambda wc: cfd_inputs(wc.system)),
     output:
-        output=study_path("{system}", "{m}", "grid", "{level}"),
+        output=study_path("{system}", "{m}", "grid", "{i}"),
     params:
         **STUDY_PARAMS,
         system=lambda wc: wc.system,
         multiple=lambda wc: int(wc.m),
-        grid=lambda wc: CONV["grids"][wc.level],
+        grid=lambda wc: CONV["grids"][int(wc.i)],
     threads: 1
     resources:
-        runtime=scaled(30),  # ~4 s on 128 x 48 to t = 600
+        runtime=scaled(30),  # ~3 s on 128 x 64 to t = 600
         mem_mb=scaled(4000),
     log:
-        f"{RESULTS}/logs/cfd_grid_{{system}}_m{{m}}_{{level}}.log",
+        f"{RESULTS}/logs/cfd_grid_{{system}}_m{{m}}_{{i}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/cfd_grid_{{system}}_m{{m}}_{{level}}.tsv",
+        f"{RESULTS}/benchmarks/cfd_grid_{{system}}_m{{m}}_{{i}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -67,17 +68,16 @@ rule cfd_dt_study:
     output:
         output=study_path("{system}", "{m}", "dt", "{i}"),
     params:
-        # the same sample times as the production run (common.smk: dt divides cfd.dt)
         **(STUDY_PARAMS | {
             "dt": lambda wc: CONV["dt"][int(wc.i)],
-            "sample_every": lambda wc: CFD["sample_every"] * round(CFD["dt"] / CONV["dt"][int(wc.i)]),
+            "sample_every": lambda wc: study_sample_every(CFD, CONV["dt"][int(wc.i)]),
         }),
         system=lambda wc: wc.system,
         multiple=lambda wc: int(wc.m),
         grid=CFD["grid"],
     threads: 1
     resources:
-        runtime=scaled(30),  # ~6 s at dt/4 to t = 600
+        runtime=scaled(30),  # ~3 s at dt = 1.5 to t = 600
         mem_mb=scaled(2000),
     log:
         f"{RESULTS}/logs/cfd_dt_{{system}}_m{{m}}_{{i}}.log",

@@ -68,8 +68,8 @@ def check_times(cfg: dict) -> None:
 
     Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
     Table 3 takes its maxima over, so no table compares a truncated run with a full one.
-    The convergence studies (issue 11) run to the window: their time steps divide cfd.dt, so
-    every member samples at the same times, and their grids bracket cfd.grid.
+    The convergence studies (issue 11) run to the window (or to cfd.t_end): each member's
+    samples reach the window exactly, and its grid is another member of cfd.grid's family.
     """
     linsim, cfd = cfg["linsim"], cfg["cfd"]
     window = cfd["table_window"]
@@ -94,23 +94,34 @@ def check_times(cfg: dict) -> None:
         refuse("cfd.table_window", f"{window:g} is not a whole number of sample intervals "
                                    f"cfd.dt * cfd.sample_every = {interval:g}")
     for key, dt in conv_dts:
-        if not dt < cfd["dt"]:
-            refuse(key, f"{dt:g} must be smaller than cfd.dt = {cfd['dt']:g}")
-        if not whole_multiple(cfd["dt"], dt):
-            refuse(key, f"{dt:g} does not divide cfd.dt = {cfd['dt']:g} (the studies sample "
-                        "at the production run's times)")
+        if dt == cfd["dt"]:
+            refuse(key, f"{dt:g} equals cfd.dt (the production run is the study's third member)")
+        member_interval = dt * study_sample_every(cfd, dt)
+        if not whole_multiple(window, member_interval):
+            refuse(key, f"{window:g} = cfd.table_window is not a whole number of its sample "
+                        f"intervals {member_interval:g}")
     grid, levels = cfd["grid"], cfd["convergence"]["grids"]
-    cells = grid["ny"] * grid["nz"]
-    for level, finer in (("coarse", False), ("fine", True)):
-        g = levels[level]
-        if (g["ny"] * g["nz"] > cells) != finer or g["ny"] * g["nz"] == cells:
-            refuse(f"cfd.convergence.grids.{level}",
-                   f"{g['ny']} x {g['nz']} is not {'finer' if finer else 'coarser'} than "
-                   f"cfd.grid = {grid['ny']} x {grid['nz']}")
+    cells = [grid["ny"] * grid["nz"]]
+    for i, g in enumerate(levels):
+        if g["ny"] * g["nz"] in cells:
+            refuse(f"cfd.convergence.grids.{i}",
+                   f"{g['ny']} x {g['nz']} has as many cells as cfd.grid or the other member "
+                   "(a study needs three resolutions)")
+        cells.append(g["ny"] * g["nz"])
         if g["stretching"] != grid["stretching"]:
-            refuse(f"cfd.convergence.grids.{level}.stretching",
+            refuse(f"cfd.convergence.grids.{i}.stretching",
                    f"{g['stretching']:g} differs from cfd.grid.stretching = "
                    f"{grid['stretching']:g} (the study refines one family of grids)")
+    names = [f"{system}_m{m}" for system, multiples in cfd["runs"].items() for m in multiples]
+    for name in cfd["convergence"].get("to_t_end", []):
+        if name not in names:
+            refuse("cfd.convergence.to_t_end", f"{name!r} is not one of cfd.runs ({names})")
+
+
+def study_sample_every(cfd: dict, dt: float) -> int:
+    """Steps between the samples of a study member at ``dt``: the production run's sample
+    interval where dt divides it, else every step."""
+    return max(1, round(cfd["dt"] * cfd["sample_every"] / dt))
 
 
 check_config(config)
@@ -118,18 +129,15 @@ check_config(config)
 _SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
 NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]
 CFD_SYSTEMS = list(_SCHEMA["cfd"]["properties"]["runs"]["properties"])
-STUDY_GRIDS = _SCHEMA["cfd"]["properties"]["convergence"]["properties"]["grids"]["required"]
 
 # The one wildcard_constraints block: every {N}, {m} (multiple of E_0) and {i} (index of a
-# study time step) is an integer; {noise}, {system} and {level} (study grid) take the values
-# the schema allows.
+# study member) is an integer; {noise} and {system} take the values the schema allows.
 wildcard_constraints:
     N=r"\d+",
     m=r"\d+",
     i=r"\d+",
     noise="|".join(NOISE_KINDS),
     system="|".join(CFD_SYSTEMS),
-    level="|".join(STUDY_GRIDS),
 
 
 def scaled(request):
@@ -191,6 +199,13 @@ CFD_RUNS = [(system, m) for system, multiples in CFD["runs"].items() for m in mu
 CONV = CFD["convergence"]
 
 
+def study_t_end(wc):
+    """A study member's end: the window, or cfd.t_end for the runs in to_t_end."""
+    if f"{wc.system}_m{wc.m}" in CONV.get("to_t_end", []):
+        return CFD["t_end"]
+    return CFD["table_window"]
+
+
 def study_path(system, m, kind, member):
     return f"{RESULTS}/cfd/convergence/{system}_m{m}_{kind}_{member}.h5"
 
@@ -201,7 +216,7 @@ def table3_inputs():
     for system, m in CFD_RUNS:
         run = f"{system}_m{m}"
         inputs[run] = f"{RESULTS}/cfd/{run}.h5"
-        members = [("grid", level) for level in STUDY_GRIDS]
+        members = [("grid", i) for i in range(len(CONV["grids"]))]
         members += [("dt", i) for i in range(len(CONV["dt"]))]
         for kind, member in members:
             inputs[study_input(run, kind, member)] = study_path(system, m, kind, member)
