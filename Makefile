@@ -22,7 +22,7 @@ help:
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
-	@echo "make lint           ruff check + snakemake --lint (exceptions: workflow/README.md)"
+	@echo "make lint           ruff, snakefmt --check, snakemake --lint (exceptions: workflow/README.md)"
 	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
 	@echo "make studies-quick  the same at small N on coarse grids (config/quick.yaml)"
 	@echo "make bench          run benchmarks/run_all.py"
@@ -64,10 +64,11 @@ studies-quick: $(STAMP)
 readme: paper
 	$(BIN)/python -m poiseuille_control.readme --readme README.md --summary results/tables/summary.md
 
-# snakefmt is not in environment.lock (see workflow/README.md); the lint test checks that
-# `snakemake --lint` reports only the exceptions documented there.
+# The lint test checks that `snakemake --lint` reports only the exceptions documented in
+# workflow/README.md, and that snakefmt leaves the workflow files unchanged.
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow benchmarks studies
+	$(BIN)/snakefmt --check Snakefile workflow
 	$(THREAD_ENV) $(BIN)/python -m pytest -q tests/test_lint.py
 
 bench: $(STAMP)

@@ -19,6 +19,6 @@ include: "workflow/rules/studies.smk"  # `make studies`; not part of `all`
 
 
 rule all:
+    default_target: True
     input:
         all_targets(),
-    default_target: True

@@ -1,5 +1,6 @@
 """`snakemake --lint` reports exactly the exceptions documented in workflow/README.md (issue 9
-item 9): a new lint fails here, and so does a documented exception that no longer occurs."""
+item 9): a new lint fails here, and so does a documented exception that no longer occurs.
+The workflow files are snakefmt-formatted."""
 
 from __future__ import annotations
 
@@ -28,3 +29,10 @@ def test_snakemake_lint_reports_only_the_documented_exceptions():
     assert "Lints for" in out or "Congratulations" in out, out[-3000:]
     assert documented_exceptions(), "no exceptions found in workflow/README.md"
     assert titles == documented_exceptions(), out[-3000:]
+
+
+def test_workflow_files_are_snakefmt_formatted():
+    snakefmt = Path(sys.executable).with_name("snakefmt")
+    result = subprocess.run([str(snakefmt), "--check", "Snakefile", "workflow"], cwd=REPO,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]

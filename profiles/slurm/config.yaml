@@ -40,38 +40,11 @@ default-resources:
   # slurm_partition: "compute"
   # slurm_account: "myproject"
 
-# Figures and tables take seconds each: rather than one SLURM job per figure, pack them into
-# two group jobs (a profile cannot declare localrules; `all` has no action and runs locally).
-# A group job is submitted once all its inputs exist. Its request: members 4 at a time
-# (`cores`), CPUs and mem_mb summed over one layer, runtime summed over the layers.
-# Rules named here that the workflow does not have are ignored.
-groups:
-  - fig01=report_linear
-  - fig02=report_linear
-  - fig03=report_linear
-  - fig04=report_linear
-  - fig05=report_linear
-  - fig06=report_linear
-  - fig07=report_linear
-  - fig08=report_linear
-  - fig09=report_linear
-  - fig10=report_linear
-  - fig11=report_linear
-  - fig12=report_linear
-  - fig13=report_linear
-  - fig14=report_linear
-  - fig15=report_linear
-  - fig_lqe_sweep=report_linear
-  - table1=report_linear
-  - table2=report_linear
-  - fig16=report_cfd
-  - fig17=report_cfd
-  - fig18=report_cfd
-  - fig19=report_cfd
-  - table3=report_cfd
-  - table_text=report_cfd
-  - cfd_convergence_table=report_cfd
-  - summary=report_cfd
+# Figures and tables take seconds each: rather than one SLURM job per figure, they go into two
+# group jobs, report_linear and report_cfd.  The groups are declared once, in the rules
+# (`group:` in figures.smk, tables.smk, cfd.smk; ignored when running locally).  A group job
+# is submitted once all its inputs exist.  Its request: members 4 at a time (`cores`), CPUs
+# and mem_mb summed over one layer, runtime summed over the layers.
 group-components:       # up to this many independent pieces in one group job
   - report_linear=30
   - report_cfd=10

@@ -4,8 +4,9 @@ Every Table 3 run has a grid study (the production grid and two more of its fami
 production dt) and a time-step study (the production dt and two more, on the production
 grid), each run to Table 3's window or beyond (issue 11 item 2).  The production run is one
 member of both; in the paper's configuration it is the finest of each, so the studies
-estimate the error of what the table reports (Roache's grid convergence index).  Each reproduced value carries the discretisation uncertainty of the
-production run estimated from the two studies (:mod:`.convergence`).
+estimate the error of what the table reports (Roache's grid convergence index).  Each
+reproduced value carries the discretisation uncertainty of the production run estimated from
+the two studies (:mod:`.convergence`).
 
 Run artefacts are passed by name: ``'<system>_m<multiple>'`` (e.g. 'lqg_m10000') is the
 production run and :func:`.runnames.study_input` names the study members.

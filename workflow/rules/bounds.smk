@@ -6,17 +6,17 @@ rule open_loop_bound:
         model_path=f"{RESULTS}/models/N{{N}}.h5",
     output:
         output=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
-    params:
-        stage="open_loop_bound_stage",
-        v_max=config["energy"]["v_max"],
+    log:
+        f"{RESULTS}/logs/open_loop_bound_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/open_loop_bound_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/open_loop_bound_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/open_loop_bound_N{{N}}.tsv",
+    params:
+        stage="open_loop_bound_stage",
+        v_max=config["energy"]["v_max"],
     script:
         "../scripts/stage.py"
 
@@ -27,15 +27,15 @@ rule lqr_bound:
         lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
     output:
         output=f"{RESULTS}/bounds/lqr_N{{N}}.h5",
-    params:
-        stage="closed_loop_bound_stage",
+    log:
+        f"{RESULTS}/logs/lqr_bound_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lqr_bound_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/lqr_bound_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/lqr_bound_N{{N}}.tsv",
+    params:
+        stage="closed_loop_bound_stage",
     script:
         "../scripts/stage.py"

@@ -16,19 +16,19 @@ rule cfd_run:
         unpack(lambda wc: cfd_inputs(wc.system)),
     output:
         output=f"{RESULTS}/cfd/{{system}}_m{{m}}.h5",
+    log:
+        f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_{{system}}_m{{m}}.tsv"
+    threads: 1
+    resources:
+        runtime=scaled(30),  # minutes; ~7 s on the paper's 192 x 96 grid
+        mem_mb=scaled(2000),
     params:
         **CFD_RUN_PARAMS,
         system=lambda wc: wc.system,
         multiple=lambda wc: int(wc.m),
         grid=CFD["grid"],
-    threads: 1
-    resources:
-        runtime=scaled(30),  # minutes; ~7 s on the paper's 192 x 96 grid
-        mem_mb=scaled(2000),
-    log:
-        f"{RESULTS}/logs/cfd_{{system}}_m{{m}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/cfd_{{system}}_m{{m}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -45,19 +45,19 @@ rule cfd_grid_study:
         unpack(lambda wc: cfd_inputs(wc.system)),
     output:
         output=study_path("{system}", "{m}", "grid", "{i}"),
+    log:
+        f"{RESULTS}/logs/cfd_grid_{{system}}_m{{m}}_{{i}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_grid_{{system}}_m{{m}}_{{i}}.tsv"
+    threads: 1
+    resources:
+        runtime=scaled(30),  # ~3 s on 128 x 64 to t = 600
+        mem_mb=scaled(4000),
     params:
         **STUDY_PARAMS,
         system=lambda wc: wc.system,
         multiple=lambda wc: int(wc.m),
         grid=lambda wc: CONV["grids"][int(wc.i)],
-    threads: 1
-    resources:
-        runtime=scaled(30),  # ~3 s on 128 x 64 to t = 600
-        mem_mb=scaled(4000),
-    log:
-        f"{RESULTS}/logs/cfd_grid_{{system}}_m{{m}}_{{i}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/cfd_grid_{{system}}_m{{m}}_{{i}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -67,42 +67,47 @@ rule cfd_dt_study:
         unpack(lambda wc: cfd_inputs(wc.system)),
     output:
         output=study_path("{system}", "{m}", "dt", "{i}"),
-    params:
-        **(STUDY_PARAMS | {
-            "dt": lambda wc: CONV["dt"][int(wc.i)],
-            "sample_every": lambda wc: study_sample_every(CFD, CONV["dt"][int(wc.i)]),
-        }),
-        system=lambda wc: wc.system,
-        multiple=lambda wc: int(wc.m),
-        grid=CFD["grid"],
+    log:
+        f"{RESULTS}/logs/cfd_dt_{{system}}_m{{m}}_{{i}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/cfd_dt_{{system}}_m{{m}}_{{i}}.tsv"
     threads: 1
     resources:
         runtime=scaled(30),  # ~3 s at dt = 1.5 to t = 600
         mem_mb=scaled(2000),
-    log:
-        f"{RESULTS}/logs/cfd_dt_{{system}}_m{{m}}_{{i}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/cfd_dt_{{system}}_m{{m}}_{{i}}.tsv",
+    params:
+        **(
+            STUDY_PARAMS
+            | {
+                "dt": lambda wc: CONV["dt"][int(wc.i)],
+                "sample_every": lambda wc: study_sample_every(CFD, CONV["dt"][int(wc.i)]),
+            }
+        ),
+        system=lambda wc: wc.system,
+        multiple=lambda wc: int(wc.m),
+        grid=CFD["grid"],
     script:
         "../scripts/stage.py"
 
 
 rule table3:
     input:
-        published=config["published"],
         **table3_inputs(),
+        published=config["published"],
     output:
         csv_path=report(
             f"{RESULTS}/tables/table3.csv", caption="../report/table.rst", category="Tables"
         ),
         md_path=f"{RESULTS}/tables/table3.md",
-    params:
-        stage="table3_stage",
-        window=CFD["table_window"],
     log:
         f"{RESULTS}/logs/table3.log",
     benchmark:
-        f"{RESULTS}/benchmarks/table3.tsv",
+        f"{RESULTS}/benchmarks/table3.tsv"
+    group:
+        "report_cfd"
+    params:
+        stage="table3_stage",
+        window=CFD["table_window"],
     script:
         "../scripts/stage.py"
 
@@ -117,12 +122,14 @@ rule cfd_convergence_table:
             category="Tables",
         ),
         md_path=f"{RESULTS}/tables/cfd_convergence.md",
-    params:
-        stage="cfd_convergence_stage",
-        window=CFD["table_window"],
     log:
         f"{RESULTS}/logs/cfd_convergence.log",
     benchmark:
-        f"{RESULTS}/benchmarks/cfd_convergence.tsv",
+        f"{RESULTS}/benchmarks/cfd_convergence.tsv"
+    group:
+        "report_cfd"
+    params:
+        stage="cfd_convergence_stage",
+        window=CFD["table_window"],
     script:
         "../scripts/stage.py"

@@ -74,44 +74,62 @@ def check_times(cfg: dict) -> None:
     linsim, cfd = cfg["linsim"], cfg["cfd"]
     window = cfd["table_window"]
     conv_dts = [(f"cfd.convergence.dt.{i}", dt) for i, dt in enumerate(cfd["convergence"]["dt"])]
-    runs = (("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
-            ("linsim.dt", linsim["dt"], "linsim.t_end_lqr", linsim["t_end_lqr"]),
-            ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
-            ("cfd.dt", cfd["dt"], "cfd.table_window", window))
+    runs = (
+        ("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
+        ("linsim.dt", linsim["dt"], "linsim.t_end_lqr", linsim["t_end_lqr"]),
+        ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
+        ("cfd.dt", cfd["dt"], "cfd.table_window", window),
+    )
     for dt_key, dt, end_key, t_end in runs:
         if not dt < t_end:
             refuse(dt_key, f"{dt:g} must be smaller than {end_key} = {t_end:g}")
         if not whole_multiple(t_end, dt):
             refuse(end_key, f"{t_end:g} is not a whole number of time steps {dt_key} = {dt:g}")
     if linsim["t_end_lqr"] < linsim["t_end"]:
-        refuse("linsim.t_end_lqr", f"{linsim['t_end_lqr']:g} is shorter than linsim.t_end = "
-                                   f"{linsim['t_end']:g} (it lengthens the LQR runs only)")
+        refuse(
+            "linsim.t_end_lqr",
+            f"{linsim['t_end_lqr']:g} is shorter than linsim.t_end = "
+            f"{linsim['t_end']:g} (it lengthens the LQR runs only)",
+        )
     if cfd["t_end"] < window:
-        refuse("cfd.t_end", f"{cfd['t_end']:g} is shorter than cfd.table_window = {window:g} "
-                            "(the tables take maxima over t < table_window)")
+        refuse(
+            "cfd.t_end",
+            f"{cfd['t_end']:g} is shorter than cfd.table_window = {window:g} "
+            "(the tables take maxima over t < table_window)",
+        )
     interval = cfd["dt"] * cfd["sample_every"]
     if not whole_multiple(window, interval):
-        refuse("cfd.table_window", f"{window:g} is not a whole number of sample intervals "
-                                   f"cfd.dt * cfd.sample_every = {interval:g}")
+        refuse(
+            "cfd.table_window",
+            f"{window:g} is not a whole number of sample intervals "
+            f"cfd.dt * cfd.sample_every = {interval:g}",
+        )
     for key, dt in conv_dts:
         if dt == cfd["dt"]:
             refuse(key, f"{dt:g} equals cfd.dt (the production run is the study's third member)")
         member_interval = dt * study_sample_every(cfd, dt)
         if not whole_multiple(window, member_interval):
-            refuse(key, f"{window:g} = cfd.table_window is not a whole number of its sample "
-                        f"intervals {member_interval:g}")
+            refuse(
+                key,
+                f"{window:g} = cfd.table_window is not a whole number of its sample "
+                f"intervals {member_interval:g}",
+            )
     grid, levels = cfd["grid"], cfd["convergence"]["grids"]
     cells = [grid["ny"] * grid["nz"]]
     for i, g in enumerate(levels):
         if g["ny"] * g["nz"] in cells:
-            refuse(f"cfd.convergence.grids.{i}",
-                   f"{g['ny']} x {g['nz']} has as many cells as cfd.grid or the other member "
-                   "(a study needs three resolutions)")
+            refuse(
+                f"cfd.convergence.grids.{i}",
+                f"{g['ny']} x {g['nz']} has as many cells as cfd.grid or the other member "
+                "(a study needs three resolutions)",
+            )
         cells.append(g["ny"] * g["nz"])
         if g["stretching"] != grid["stretching"]:
-            refuse(f"cfd.convergence.grids.{i}.stretching",
-                   f"{g['stretching']:g} differs from cfd.grid.stretching = "
-                   f"{grid['stretching']:g} (the study refines one family of grids)")
+            refuse(
+                f"cfd.convergence.grids.{i}.stretching",
+                f"{g['stretching']:g} differs from cfd.grid.stretching = "
+                f"{grid['stretching']:g} (the study refines one family of grids)",
+            )
     names = [f"{system}_m{m}" for system, multiples in cfd["runs"].items() for m in multiples]
     for name in cfd["convergence"].get("to_t_end", []):
         if name not in names:
@@ -129,6 +147,7 @@ check_config(config)
 _SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
 NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]
 CFD_SYSTEMS = list(_SCHEMA["cfd"]["properties"]["runs"]["properties"])
+
 
 # The one wildcard_constraints block: every {N}, {m} (multiple of E_0) and {i} (index of a
 # study member) is an integer; {noise} and {system} take the values the schema allows.

@@ -7,18 +7,18 @@ rule linsim_open_loop:
         bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
     output:
         output=f"{RESULTS}/linsim/open_loop_N{{N}}.h5",
-    params:
-        stage="linsim_open_loop_stage",
-        dt=config["linsim"]["dt"],
-        t_end=config["linsim"]["t_end"],
+    log:
+        f"{RESULTS}/logs/linsim_open_loop_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_open_loop_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/linsim_open_loop_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/linsim_open_loop_N{{N}}.tsv",
+    params:
+        stage="linsim_open_loop_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
     script:
         "../scripts/stage.py"
 
@@ -30,18 +30,18 @@ rule linsim_lqr:
         bound_path=f"{RESULTS}/bounds/lqr_N{{N}}.h5",
     output:
         output=f"{RESULTS}/linsim/lqr_N{{N}}.h5",
-    params:
-        stage="linsim_lqr_stage",
-        dt=config["linsim"]["dt"],
-        t_end=config["linsim"]["t_end_lqr"],  # figure 11: to the plateau
+    log:
+        f"{RESULTS}/logs/linsim_lqr_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqr_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/linsim_lqr_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/linsim_lqr_N{{N}}.tsv",
+    params:
+        stage="linsim_lqr_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end_lqr"],  # figure 11: to the plateau
     script:
         "../scripts/stage.py"
 
@@ -53,18 +53,18 @@ rule linsim_lqe:
         bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
     output:
         output=f"{RESULTS}/linsim/lqe_{{noise}}_N{{N}}.h5",
-    params:
-        stage="linsim_estimator_stage",
-        dt=config["linsim"]["dt"],
-        t_end=config["linsim"]["t_end"],
+    log:
+        f"{RESULTS}/logs/linsim_lqe_{{noise}}_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqe_{{noise}}_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/linsim_lqe_{{noise}}_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/linsim_lqe_{{noise}}_N{{N}}.tsv",
+    params:
+        stage="linsim_estimator_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
     script:
         "../scripts/stage.py"
 
@@ -77,17 +77,17 @@ rule linsim_lqg:
         bound_path=lambda wc: lqg_initial_condition(wc.N),
     output:
         output=f"{RESULTS}/linsim/lqg_N{{N}}.h5",
-    params:
-        stage="linsim_estimator_stage",
-        dt=config["linsim"]["dt"],
-        t_end=config["linsim"]["t_end"],
+    log:
+        f"{RESULTS}/logs/linsim_lqg_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/linsim_lqg_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/linsim_lqg_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/linsim_lqg_N{{N}}.tsv",
+    params:
+        stage="linsim_estimator_stage",
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
     script:
         "../scripts/stage.py"

@@ -4,6 +4,14 @@
 rule model:
     output:
         output=f"{RESULTS}/models/N{{N}}.h5",
+    log:
+        f"{RESULTS}/logs/model_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/model_N{{N}}.tsv"
+    threads: config["threads"]
+    resources:
+        runtime=scaled(5),  # minutes; seconds at N = 100
+        mem_mb=scaled(1000),
     params:
         stage="model_stage",
         alpha=CASE["alpha"],
@@ -13,13 +21,5 @@ rule model:
         shear_stress=config["shear_stress"],
         discretisation=config["discretisation"],
         N=lambda wc: int(wc.N),
-    threads: config["threads"]
-    resources:
-        runtime=scaled(5),  # minutes; seconds at N = 100
-        mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/model_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/model_N{{N}}.tsv",
     script:
         "../scripts/stage.py"

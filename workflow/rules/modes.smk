@@ -7,17 +7,17 @@ rule modes_open_loop:
         bound_path=f"{RESULTS}/bounds/open_loop_N{{N}}.h5",
     output:
         output=f"{RESULTS}/modes/open_loop_N{{N}}.h5",
-    params:
-        stage="modes_stage",
-        n_modes=config["modes"]["n_modes"],
+    log:
+        f"{RESULTS}/logs/modes_open_loop_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/modes_open_loop_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/modes_open_loop_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/modes_open_loop_N{{N}}.tsv",
+    params:
+        stage="modes_stage",
+        n_modes=config["modes"]["n_modes"],
     script:
         "../scripts/stage.py"
 
@@ -29,16 +29,16 @@ rule modes_lqr:
         lqr_path=f"{RESULTS}/synthesis/lqr_N{{N}}.h5",
     output:
         output=f"{RESULTS}/modes/lqr_N{{N}}.h5",
-    params:
-        stage="modes_stage",
-        n_modes=config["modes"]["n_modes"],
+    log:
+        f"{RESULTS}/logs/modes_lqr_N{{N}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/modes_lqr_N{{N}}.tsv"
     threads: config["threads"]
     resources:
         runtime=scaled(10),  # minutes
         mem_mb=scaled(1000),
-    log:
-        f"{RESULTS}/logs/modes_lqr_N{{N}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/modes_lqr_N{{N}}.tsv",
+    params:
+        stage="modes_stage",
+        n_modes=config["modes"]["n_modes"],
     script:
         "../scripts/stage.py"

@@ -12,10 +12,17 @@ rule studies:
 
 
 checkpoint study_map_resolution:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     output:
         output=f"{SR}/resolution/{{loop}}_map_R{{R}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/resolution_{{loop}}_map_R{{R}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/resolution_{{loop}}_map_R{{R}}.tsv"
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=30,
+        mem_mb=1000,
     params:
         stage="study_stages.map_resolution_stage",
         system=lambda w: system_and_r(w.loop)[0],
@@ -24,22 +31,22 @@ checkpoint study_map_resolution:
         probes=[list(p) for p in probe_points(MAP_ALPHAS, MAP_BETAS, [PAPER_POINT])],
         candidates=CANDIDATES,
         tolerance=MAPS.get("tolerance", TOLERANCE),
-    resources:
-        runtime=30,
-        mem_mb=1000,
-    log:
-        f"{RESULTS}/logs/studies/resolution_{{loop}}_map_R{{R}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/resolution_{{loop}}_map_R{{R}}.tsv",
     script:
         "../scripts/stage.py"
 
 
 rule growth_map_chunk:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     output:
         output=f"{SR}/chunks/ol_map/R{{R}}/N{{N}}/beta{{axis}}/alpha{{alpha}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/ol_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/ol_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.tsv"
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=30,
+        mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
         system="ol",
@@ -47,22 +54,22 @@ rule growth_map_chunk:
         N=lambda w: int(w.N),
         alpha=lambda w: float(w.alpha),
         beta=lambda w: w.axis,
-    resources:
-        runtime=30,
-        mem_mb=1000,
-    log:
-        f"{RESULTS}/logs/studies/ol_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/ol_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.tsv",
     script:
         "../scripts/stage.py"
 
 
 rule control_map_chunk:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     output:
         output=f"{SR}/chunks/lqr_r{{r}}_map/R{{R}}/N{{N}}/beta{{axis}}/alpha{{alpha}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/lqr_r{{r}}_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/lqr_r{{r}}_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.tsv"
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=120,
+        mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
         system="lqr",
@@ -71,13 +78,6 @@ rule control_map_chunk:
         N=lambda w: int(w.N),
         alpha=lambda w: float(w.alpha),
         beta=lambda w: w.axis,
-    resources:
-        runtime=120,
-        mem_mb=1000,
-    log:
-        f"{RESULTS}/logs/studies/lqr_r{{r}}_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/lqr_r{{r}}_map/R{{R}}_N{{N}}_beta{{axis}}_alpha{{alpha}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -88,8 +88,9 @@ rule growth_map:
         chunks=map_chunks("ol"),
     output:
         output=f"{SR}/growth_map.h5",
-        csv=report(f"{SR}/growth_map.csv", caption="../report/study_table.rst",
-                   category="Studies"),
+        csv=report(f"{SR}/growth_map.csv", caption="../report/study_table.rst", category="Studies"),
+    log:
+        f"{RESULTS}/logs/studies/growth_map.log",
     params:
         stage="study_stages.map_merge_stage",
         system="ol",
@@ -97,8 +98,6 @@ rule growth_map:
         alphas=list(map(float, MAP_ALPHAS)),
         betas=list(map(float, MAP_BETAS)),
         paper_point=list(PAPER_POINT),
-    log:
-        f"{RESULTS}/logs/studies/growth_map.log",
     script:
         "../scripts/stage.py"
 
@@ -110,8 +109,9 @@ rule control_map:
         open_loop=f"{SR}/growth_map.h5",
     output:
         output=f"{SR}/control_map.h5",
-        csv=report(f"{SR}/control_map.csv", caption="../report/study_table.rst",
-                   category="Studies"),
+        csv=report(f"{SR}/control_map.csv", caption="../report/study_table.rst", category="Studies"),
+    log:
+        f"{RESULTS}/logs/studies/control_map.log",
     params:
         stage="study_stages.map_merge_stage",
         system="lqr",
@@ -120,17 +120,22 @@ rule control_map:
         alphas=list(map(float, MAP_ALPHAS)),
         betas=list(map(float, MAP_BETAS)),
         paper_point=list(PAPER_POINT),
-    log:
-        f"{RESULTS}/logs/studies/control_map.log",
     script:
         "../scripts/stage.py"
 
 
 rule scaling_chunk:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     output:
         output=f"{SR}/chunks/scaling/{{loop}}/R{{R}}/alpha{{alpha_axis}}_beta{{axis}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/scaling/{{loop}}_R{{R}}_alpha{{alpha_axis}}_beta{{axis}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/scaling/{{loop}}_R{{R}}_alpha{{alpha_axis}}_beta{{axis}}.tsv"
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=120,
+        mem_mb=1000,
     params:
         stage="study_stages.scaling_chunk_stage",
         system=lambda w: system_and_r(w.loop)[0],
@@ -139,36 +144,35 @@ rule scaling_chunk:
         alpha=lambda w: w.alpha_axis,
         beta=lambda w: w.axis,
         candidates=CANDIDATES,
-        tolerance=lambda w: SCALING.get("lqr_tolerance", TOLERANCE)
-        if w.loop.startswith("lqr") else TOLERANCE,
+        tolerance=lambda w: (
+            SCALING.get("lqr_tolerance", TOLERANCE) if w.loop.startswith("lqr") else TOLERANCE
+        ),
         final_grid=lambda w: float(w.R) in map(float, SCALING["lqr_supercritical"]),
-    resources:
-        runtime=120,
-        mem_mb=1000,
-    log:
-        f"{RESULTS}/logs/studies/scaling/{{loop}}_R{{R}}_alpha{{alpha_axis}}_beta{{axis}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/scaling/{{loop}}_R{{R}}_alpha{{alpha_axis}}_beta{{axis}}.tsv",
     script:
         "../scripts/stage.py"
 
 
 rule reynolds_scaling:
     input:
-        **{system.split("_")[0]: [
-            f"{SR}/chunks/scaling/{system}/R{number_label(R)}/alpha{label_of(SCALING['alpha'])}"
-            f"_beta{label_of(SCALING['beta'])}.h5" for R in reynolds]
-           for system, reynolds in SCALING_SYSTEMS.items()},
+        **{
+            system.split("_")[0]: [
+                f"{SR}/chunks/scaling/{system}/R{number_label(R)}/alpha{label_of(SCALING['alpha'])}"
+                f"_beta{label_of(SCALING['beta'])}.h5"
+                for R in reynolds
+            ]
+            for system, reynolds in SCALING_SYSTEMS.items()
+        },
     output:
         output=f"{SR}/reynolds_scaling.h5",
-        csv=report(f"{SR}/reynolds_scaling.csv", caption="../report/study_table.rst",
-                   category="Studies"),
+        csv=report(
+            f"{SR}/reynolds_scaling.csv", caption="../report/study_table.rst", category="Studies"
+        ),
+    log:
+        f"{RESULTS}/logs/studies/reynolds_scaling.log",
     params:
         stage="study_stages.scaling_merge_stage",
         r=SCALING["r"],
         fit_reynolds=SCALING["reynolds"],
-    log:
-        f"{RESULTS}/logs/studies/reynolds_scaling.log",
     script:
         "../scripts/stage.py"
 
@@ -176,6 +180,13 @@ rule reynolds_scaling:
 checkpoint robustness_resolution:
     output:
         output=f"{SR}/resolution/robustness.h5",
+    log:
+        f"{RESULTS}/logs/studies/resolution_robustness.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/resolution_robustness.tsv"
+    resources:
+        runtime=60,
+        mem_mb=2000,
     params:
         stage="study_stages.robustness_resolution_stage",
         design=DESIGN,
@@ -185,55 +196,48 @@ checkpoint robustness_resolution:
         dt=ROBUST["dt"],
         t_end=ROBUST["t_end"],
         sensors=ROBUST["sensors"],
-    resources:
-        runtime=60,
-        mem_mb=2000,
-    log:
-        f"{RESULTS}/logs/studies/resolution_robustness.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/resolution_robustness.tsv",
     script:
         "../scripts/stage.py"
 
 
 rule robustness_design:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     output:
         output=f"{SR}/chunks/robustness/design_N{{N}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/robustness/design_N{{N}}.log",
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=30,
+        mem_mb=2000,
     params:
         stage="study_stages.robustness_design_stage",
         design=DESIGN,
         N=lambda w: int(w.N),
-    resources:
-        runtime=30,
-        mem_mb=2000,
-    log:
-        f"{RESULTS}/logs/studies/robustness/design_N{{N}}.log",
     script:
         "../scripts/stage.py"
 
 
 rule robustness_chunk:
-    wildcard_constraints:
-        **STUDY_WILDCARDS,
     input:
         design=f"{SR}/chunks/robustness/design_N{{N}}.h5",
     output:
         output=f"{SR}/chunks/robustness/N{{N}}/R{{R}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/robustness/N{{N}}_R{{R}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/robustness/N{{N}}_R{{R}}.tsv"
+    wildcard_constraints:
+        **STUDY_WILDCARDS,
+    resources:
+        runtime=30,
+        mem_mb=2000,
     params:
         stage="study_stages.robustness_chunk_stage",
         reynolds=lambda w: float(w.R),
         dt=ROBUST["dt"],
         t_end=ROBUST["t_end"],
         sensors=ROBUST["sensors"],
-    resources:
-        runtime=30,
-        mem_mb=2000,
-    log:
-        f"{RESULTS}/logs/studies/robustness/N{{N}}_R{{R}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/robustness/N{{N}}_R{{R}}.tsv",
     script:
         "../scripts/stage.py"
 
@@ -244,13 +248,12 @@ rule robustness:
         resolution=f"{SR}/resolution/robustness.h5",
     output:
         output=f"{SR}/robustness.h5",
-        csv=report(f"{SR}/robustness.csv", caption="../report/study_table.rst",
-                   category="Studies"),
+        csv=report(f"{SR}/robustness.csv", caption="../report/study_table.rst", category="Studies"),
+    log:
+        f"{RESULTS}/logs/studies/robustness.log",
     params:
         stage="study_stages.robustness_merge_stage",
         sensors=ROBUST["sensors"],
-    log:
-        f"{RESULTS}/logs/studies/robustness.log",
     script:
         "../scripts/stage.py"
 
@@ -268,11 +271,11 @@ for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
                 f"{SR}/{_stem}.png", caption=f"../report/{_name}.rst", category="Studies"
             ),
             output_pdf=f"{SR}/{_stem}.pdf",
+        log:
+            f"{RESULTS}/logs/studies/{_name}.log",
         params:
             stage="study_stages.study_figure_stage",
             figure=_name,
             N=caption_N,
-        log:
-            f"{RESULTS}/logs/studies/{_name}.log",
         script:
             "../scripts/stage.py"

@@ -25,43 +25,63 @@ MAP_ALPHAS, MAP_BETAS = axis_of(MAPS["alpha"]), axis_of(MAPS["beta"])
 MAP_R = number_label(MAPS["reynolds"])
 LQR_MAP = f"lqr_r{number_label(MAPS['r'])}"
 PAPER_POINT = (CASE["alpha"], CASE["beta"])
-SCALING_SYSTEMS = {"ol": SCALING["reynolds"],
-                   f"lqr_r{number_label(SCALING['r'])}":
-                       SCALING["reynolds"] + SCALING["lqr_supercritical"]}
+SCALING_SYSTEMS = {
+    "ol": SCALING["reynolds"],
+    f"lqr_r{number_label(SCALING['r'])}": SCALING["reynolds"] + SCALING["lqr_supercritical"],
+}
 ROBUST_R = sorted(set(map(float, axis_of(ROBUST["reynolds"]))) | {float(ROBUST["design_reynolds"])})
-DESIGN = {"alpha": CASE["alpha"], "beta": CASE["beta"], "reynolds": ROBUST["design_reynolds"],
-          "r": config["lqr"]["r"], "s": config["lqe"]["s"],
-          "process_noise": config["lqe"]["process_noise"], "outputs": config["outputs"],
-          "shear_stress": config["shear_stress"]}
+DESIGN = {
+    "alpha": CASE["alpha"],
+    "beta": CASE["beta"],
+    "reynolds": ROBUST["design_reynolds"],
+    "r": config["lqr"]["r"],
+    "s": config["lqe"]["s"],
+    "process_noise": config["lqe"]["process_noise"],
+    "outputs": config["outputs"],
+    "shear_stress": config["shear_stress"],
+}
 
 # Wildcards of the study rules (constrained per rule, so that the workflow-wide block in
 # common.smk, whose {system} means a CFD run, does not apply): {loop} is ol or lqr_r<weight>,
 # numbers are as number_label writes them, an axis is START-STOPxNUM.
 NUMBER = r"[0-9.e+-]+"
-STUDY_WILDCARDS = {"loop": rf"ol|lqr_r{NUMBER}", "R": NUMBER, "N": r"\d+", "alpha": NUMBER,
-                   "axis": rf"{NUMBER}x\d+", "alpha_axis": rf"{NUMBER}x\d+", "r": NUMBER}
+STUDY_WILDCARDS = {
+    "loop": rf"ol|lqr_r{NUMBER}",
+    "R": NUMBER,
+    "N": r"\d+",
+    "alpha": NUMBER,
+    "axis": rf"{NUMBER}x\d+",
+    "alpha_axis": rf"{NUMBER}x\d+",
+    "r": NUMBER,
+}
 
 
 def system_and_r(label):
     """'ol' -> ('ol', None); 'lqr_r128' -> ('lqr', 128.0)."""
-    return ("ol", None) if label == "ol" else ("lqr", float(label[len("lqr_r"):]))
+    return ("ol", None) if label == "ol" else ("lqr", float(label[len("lqr_r") :]))
 
 
 def map_chunks(label):
     """The chunk artefacts of one map, at the N its resolution checkpoint chose."""
+
     def inputs(wildcards):
         res = checkpoints.study_map_resolution.get(loop=label, R=MAP_R).output[0]
         N = resolution_N(res)
         beta = label_of(MAPS["beta"])
-        return [f"{SR}/chunks/{label}_map/R{MAP_R}/N{N}/beta{beta}/alpha{number_label(a)}.h5"
-                for a in MAP_ALPHAS]
+        return [
+            f"{SR}/chunks/{label}_map/R{MAP_R}/N{N}/beta{beta}/alpha{number_label(a)}.h5"
+            for a in MAP_ALPHAS
+        ]
+
     return inputs
 
 
 def robustness_chunks(wildcards):
     N = resolution_N(checkpoints.robustness_resolution.get().output[0])
-    return {"design": f"{SR}/chunks/robustness/design_N{N}.h5",
-            "chunks": [f"{SR}/chunks/robustness/N{N}/R{number_label(R)}.h5" for R in ROBUST_R]}
+    return {
+        "design": f"{SR}/chunks/robustness/design_N{N}.h5",
+        "chunks": [f"{SR}/chunks/robustness/N{N}/R{number_label(R)}.h5" for R in ROBUST_R],
+    }
 
 
 def map_resolution(label):
@@ -83,11 +103,13 @@ def caption_N(wildcards, input):
 # figure -> (file stem, artefacts drawn, resolution checkpoint output or None)
 STUDY_FIGURES = {
     "study_growth_map": ("growth_map", {"map": f"{SR}/growth_map.h5"}, map_resolution("ol")),
-    "study_control_map": ("control_map", {"map": f"{SR}/control_map.h5"},
-                          map_resolution(LQR_MAP)),
+    "study_control_map": ("control_map", {"map": f"{SR}/control_map.h5"}, map_resolution(LQR_MAP)),
     "study_scaling": ("reynolds_scaling", {"scaling": f"{SR}/reynolds_scaling.h5"}, None),
-    "study_robustness": ("robustness", {"robustness": f"{SR}/robustness.h5"},
-                         lambda w: checkpoints.robustness_resolution.get().output[0]),
+    "study_robustness": (
+        "robustness",
+        {"robustness": f"{SR}/robustness.h5"},
+        lambda w: checkpoints.robustness_resolution.get().output[0],
+    ),
 }
 
 

@@ -13,12 +13,14 @@ rule table1:
             f"{RESULTS}/tables/table1.csv", caption="../report/table.rst", category="Tables"
         ),
         md_path=f"{RESULTS}/tables/table1.md",
-    params:
-        stage="table1_stage",
     log:
         f"{RESULTS}/logs/table1.log",
     benchmark:
-        f"{RESULTS}/benchmarks/table1.tsv",
+        f"{RESULTS}/benchmarks/table1.tsv"
+    group:
+        "report_linear"
+    params:
+        stage="table1_stage",
     script:
         "../scripts/stage.py"
 
@@ -35,13 +37,15 @@ rule table2:
             f"{RESULTS}/tables/table2.csv", caption="../report/table.rst", category="Tables"
         ),
         md_path=f"{RESULTS}/tables/table2.md",
-    params:
-        stage="table2_stage",
-        estimate=config["lqe"].get("theta_est", "E_est"),
     log:
         f"{RESULTS}/logs/table2.log",
     benchmark:
-        f"{RESULTS}/benchmarks/table2.tsv",
+        f"{RESULTS}/benchmarks/table2.tsv"
+    group:
+        "report_linear"
+    params:
+        stage="table2_stage",
+        estimate=config["lqe"].get("theta_est", "E_est"),
     script:
         "../scripts/stage.py"
 
@@ -50,17 +54,27 @@ rule table2:
 # writes no tracked file).
 rule summary:
     input:
-        **{name: f"{RESULTS}/tables/{name}.md"
-           for name in ("table1", "table2", "table2_readings", "table3", "text",
-                        "cfd_convergence")},
+        **{
+            name: f"{RESULTS}/tables/{name}.md"
+            for name in (
+                "table1",
+                "table2",
+                "table2_readings",
+                "table3",
+                "text",
+                "cfd_convergence",
+            )
+        },
     output:
         summary=f"{RESULTS}/tables/summary.md",
-    params:
-        stage="summary_stage",
     log:
         f"{RESULTS}/logs/summary.log",
     benchmark:
-        f"{RESULTS}/benchmarks/summary.tsv",
+        f"{RESULTS}/benchmarks/summary.tsv"
+    group:
+        "report_cfd"
+    params:
+        stage="summary_stage",
     script:
         "../scripts/stage.py"
 
@@ -87,15 +101,17 @@ rule table_text:
             f"{RESULTS}/tables/text.csv", caption="../report/table.rst", category="Tables"
         ),
         md_path=f"{RESULTS}/tables/text.md",
+    log:
+        f"{RESULTS}/logs/table_text.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table_text.tsv"
+    group:
+        "report_cfd"
     params:
         stage="text_table_stage",
         window=config["cfd"]["table_window"],
         s=config["lqe"]["s"],
         process_noise=LQE_KIND,
-    log:
-        f"{RESULTS}/logs/table_text.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/table_text.tsv"
     script:
         "../scripts/stage.py"
 
@@ -108,6 +124,14 @@ rule table2_readings:
     output:
         csv_path=f"{RESULTS}/tables/table2_readings.csv",
         md_path=f"{RESULTS}/tables/table2_readings.md",
+    log:
+        f"{RESULTS}/logs/table2_readings.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table2_readings.tsv"
+    threads: config["threads"]
+    resources:
+        runtime=scaled(20),
+        mem_mb=scaled(2000),
     params:
         stage="table2_readings_stage",
         alpha=CASE["alpha"],
@@ -122,13 +146,5 @@ rule table2_readings:
         discretisation=config["discretisation"],
         measurement="both-stresses" if config["outputs"] == "both" else "streamwise-rate",
         theta_est=config["lqe"].get("theta_est", "E_est"),
-    threads: config["threads"]
-    resources:
-        runtime=scaled(20),
-        mem_mb=scaled(2000),
-    log:
-        f"{RESULTS}/logs/table2_readings.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/table2_readings.tsv",
     script:
         "../scripts/stage.py"
