@@ -37,6 +37,33 @@ def test_eigs_json_least_stable_first(capsys):
     assert all(a[0] >= b[0] for a, b in zip(eig, eig[1:], strict=False))
 
 
+def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
+    """Issue 8: theta_LQR at alpha != 0 converges only algebraically in N.  --N-study makes
+    N the finest of N, 2N/3, N/2 and gives its uncertainty, which must cover the change to a
+    finer N; the extrapolation must lie nearer the finer result than N's own value does."""
+    flow = ["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--system", "lqr"]
+    main(["bound", *flow, "--N", "40", "--N-study", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    study = out["N_study"]
+    assert study["N"] == [40, 27, 20] and study["theta"]["values"][0] == out["theta"]
+    assert study["theta"]["method"] == "richardson" and study["theta"]["uncertainty"] > 0
+    main(["bound", *flow, "--N", "80", "--json"])
+    finer = json.loads(capsys.readouterr().out)["theta"]
+    change = abs(finer - out["theta"])
+    assert change > 1e-4 * finer  # the slow convergence is real at N = 40 ...
+    assert change <= study["theta"]["uncertainty"]  # ... and covered by the estimate
+    main(["bound", *flow, "--N", "40", "--N-study"])
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 3 and lines[1].startswith("N study (N = 40, 27, 20), theta: richardson")
+
+
+def test_n_study_needs_room_below_n():
+    result = run("bound", "--alpha", "0", "--beta", "2", "--reynolds", "1000", "--N", "12",
+                 "--N-study")
+    assert result.returncode == 2 and "--N-study needs N >= 16" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
 BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--N", "7"], "N must be >= 8"),
     (["--N", "401"], "N must be <= 400"),

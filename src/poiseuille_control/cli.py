@@ -22,10 +22,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from .bounds import closed_loop_bound, open_loop_bound
+from .convergence import refinement_study
 from .model import FlowParameters, build_model
 from .synthesis import lqr
 
-N_MAX = 400  # documented ceiling: see the module docstring
+N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
 EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, what a shell reports for `seq 1e9 | head`
 
 
@@ -66,7 +67,7 @@ def _integer(name: str, minimum: int):
 
 
 def _discretisation(text: str) -> int:
-    value = _integer("N", 8)(text)
+    value = _integer("N", N_MIN)(text)
     if value > N_MAX:
         raise argparse.ArgumentTypeError(
             f"N must be <= {N_MAX} (the cost grows as N^3; N = 400 takes about a minute), "
@@ -80,7 +81,7 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--beta", type=_finite_float("beta"), required=True)
     parser.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
     parser.add_argument("--N", type=_discretisation, required=True,
-                        help=f"Chebyshev degree, 8 <= N <= {N_MAX}")
+                        help=f"Chebyshev degree, {N_MIN} <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -101,6 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     _flow_arguments(bound)
     bound.add_argument("--system", choices=("ol", "lqr"), default="ol")
     bound.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    bound.add_argument("--N-study", action="store_true",
+                       help="also at 2N/3 and N/2: the N result's uncertainty (Richardson)")
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
     _add_optimal_parser(sub)
@@ -111,13 +114,38 @@ def _params(args: argparse.Namespace) -> FlowParameters:
     return FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
 
 
-def _bound(args: argparse.Namespace) -> dict:
-    model = build_model(_params(args))
+def _bound_at(args: argparse.Namespace, N: int) -> tuple[float, float]:
+    model = build_model(FlowParameters(args.alpha, args.beta, args.reynolds, N))
     if args.system == "ol":
         result = open_loop_bound(model)
     else:
         result = closed_loop_bound(model, lqr(model, args.r).K_complex)
-    return {"system": args.system, "theta": result.theta, "t_max": result.t_max}
+    return result.theta, result.t_max
+
+
+def study_degrees(N: int) -> tuple[int, int, int]:
+    """N and the two coarser members of its N study: N, round(2N/3), N // 2."""
+    if N // 2 < N_MIN:
+        raise ValueError(f"--N-study needs N >= {2 * N_MIN} (members N/2 >= {N_MIN}), got {N}")
+    return N, round(2 * N / 3), N // 2
+
+
+def _bound(args: argparse.Namespace) -> dict:
+    theta, t_max = _bound_at(args, args.N)
+    out = {"system": args.system, "theta": theta, "t_max": t_max}
+    if args.N_study:
+        # the given N is the finest member, so the study estimates the error of its result
+        # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0, issue 8)
+        degrees = study_degrees(args.N)
+        members = [(theta, t_max)] + [_bound_at(args, N) for N in degrees[1:]]
+        h = [1.0 / N for N in degrees]
+        out["N_study"] = {"N": list(degrees)}
+        for i, name in enumerate(("theta", "t_max")):
+            study = refinement_study(h, [m[i] for m in members])
+            out["N_study"][name] = {"values": [m[i] for m in members], "method": study.method,
+                                    "order": study.order, "extrapolated": study.extrapolated,
+                                    "uncertainty": study.uncertainty(h[0])}
+    return out
 
 
 def _eigs(args: argparse.Namespace) -> dict:
@@ -131,7 +159,15 @@ def _lines(args: argparse.Namespace, result: dict) -> list[str]:
     if args.json:
         return [json.dumps(result)]
     if args.command == "bound":
-        return [f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}"]
+        lines = [f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f}"]
+        if "N_study" in result:
+            study = result["N_study"]
+            lines += [f"N study (N = {', '.join(map(str, study['N']))}), {name}: "
+                      f"{study[name]['method']}, order {study[name]['order']:.2f}, "
+                      f"extrapolated {study[name]['extrapolated']:.6g}, "
+                      f"uncertainty at N = {study['N'][0]}: {study[name]['uncertainty']:.2g}"
+                      for name in ("theta", "t_max")]
+        return lines
     if args.command == "optimal":
         return [_optimal_text(result)]
     return [f"{re: .12e} {im:+.12e}j" for re, im in result["eigenvalues"]]
