@@ -68,36 +68,36 @@ def _map_title(d: dict, what: str) -> str:
     return f"{what}, R = {float(a['reynolds']):g}, N = {int(a['N'])}{r}"
 
 
+def _map_panels(d: dict, what: str, panels: list[tuple], stem) -> None:
+    """One map figure: side by side, each panel (values, colour-bar label, title, the map
+    whose points to mark) as log contours over (alpha, beta)."""
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.0))
+    fig.suptitle(_map_title(d, what), fontsize=10)
+    for ax, (values, label, title, marked) in zip(axes, panels, strict=False):
+        _log_contours(fig, ax, d, values, label)
+        _mark_points(ax, marked)
+        ax.set_title(title, fontsize=9)
+    save(fig, stem)
+
+
 def growth_map_figure(data: dict, stem) -> None:
     """log theta_OL and t_max over (alpha, beta) (Butler & Farrell 1992, figure 3 style)."""
     d = data["map"]
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(12.0, 5.0))
-    fig.suptitle(_map_title(d, "Open-loop maximum transient energy growth θ_OL over (α, β)"),
-                 fontsize=10)
-    _log_contours(fig, ax0, d, d["theta"], "θ_OL (log scale)")
-    _mark_points(ax0, d)
-    ax0.set_title("θ_OL = max_t ε(t)", fontsize=9)
     t_max = np.where(d["status"] == OK, d["t_max"], np.nan)
-    _log_contours(fig, ax1, d, t_max, "t_max (log scale)")
-    _mark_points(ax1, d)
-    ax1.set_title("t_max, time of the maximum", fontsize=9)
-    save(fig, stem)
+    _map_panels(d, "Open-loop maximum transient energy growth θ_OL over (α, β)",
+                [(d["theta"], "θ_OL (log scale)", "θ_OL = max_t ε(t)", d),
+                 (t_max, "t_max (log scale)", "t_max, time of the maximum", d)], stem)
 
 
 def control_map_figure(data: dict, stem) -> None:
     """log theta_LQR over (alpha, beta), each point its own LQR, and theta_LQR / theta_OL."""
     d = data["map"]
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(12.0, 5.0))
-    fig.suptitle(_map_title(d, "LQR maximum transient energy growth θ_LQR over (α, β)"),
-                 fontsize=10)
-    _log_contours(fig, ax0, d, d["theta"], "θ_LQR (log scale)")
-    _mark_points(ax0, d)
-    ax0.set_title("θ_LQR of A − BK", fontsize=9)
+    panels = [(d["theta"], "θ_LQR (log scale)", "θ_LQR of A − BK", d)]
     if "theta_ratio" in d:
-        _log_contours(fig, ax1, d, d["theta_ratio"], "θ_LQR / θ_OL (log scale)")
-        ax1.set_title(f"θ_LQR / θ_OL (θ_OL at N = {int(d['open_loop_N'])})", fontsize=9)
-        _mark_points(ax1, {k: v for k, v in d.items() if not k.startswith("optimum/")})
-    save(fig, stem)
+        panels.append((d["theta_ratio"], "θ_LQR / θ_OL (log scale)",
+                       f"θ_LQR / θ_OL (θ_OL at N = {int(d['open_loop_N'])})",
+                       {k: v for k, v in d.items() if not k.startswith("optimum/")}))
+    _map_panels(d, "LQR maximum transient energy growth θ_LQR over (α, β)", panels, stem)
 
 
 def scaling_figure(data: dict, stem) -> None:
