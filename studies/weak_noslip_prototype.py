@@ -3,7 +3,7 @@
 Question: the project's Galerkin model builds v = Dv = 0 (and eta = 0) into the trial space, so
 the instantaneous response to a transpiration rate, an irrotational potential flow that slips
 tangentially at the wall, is represented only by its energy-orthogonal projection onto no-slip
-functions, which converges algebraically (theta_LQR ~ N^-3).  Does imposing the tangential
+functions, which converges algebraically (theta_LQR ~ N^-2).  Does imposing the tangential
 conditions weakly, with the normal one v(+-1) = q kept strong, make theta_LQR converge fast?
 
 Discretisation (written from scratch here; only bounds.diachronic_bound and

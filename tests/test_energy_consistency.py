@@ -12,6 +12,7 @@ import pytest
 import scipy.linalg as sla
 
 from poiseuille_control.bounds import closed_loop_bound, open_loop_bound, transient_bound
+from poiseuille_control.convergence import observed_order
 from poiseuille_control.energy import energy_factor
 from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqr
@@ -77,16 +78,36 @@ def test_lqr_bound_converges_in_N_at_the_papers_point():
 
 
 def test_lqr_bound_for_a_two_dimensional_wave_converges_algebraically():
-    """At alpha != 0 the closed-loop bound converges only like ~N^-3 (README, issue 8): the
+    """At alpha != 0 the closed-loop bound converges only like N^-2 (README, issue 8): the
     impulsive response to a wall-velocity rate is irrotational and slips at the wall, which
-    no-slip (clamped) trial functions resolve only algebraically.  Differences shrink."""
+    no-slip (clamped) trial functions resolve only algebraically."""
+    Ns = (40, 60, 90)
     theta = []
-    for N in (40, 60, 90):
+    for N in Ns:
         model = build_model(FlowParameters(1.0, 0.0, 1000.0, N))
         theta.append(closed_loop_bound(model, lqr(model, 128.0).K_complex).theta)
-    d1, d2 = abs(theta[1] - theta[0]), abs(theta[2] - theta[1])
-    assert d2 < 0.5 * d1
-    assert d2 / theta[2] < 1e-3
+    assert 1.5 < observed_order([1 / N for N in Ns][::-1], theta[::-1]) < 2.5
+    assert abs(theta[2] - theta[1]) / theta[2] < 1e-3
+
+
+@pytest.mark.parametrize("alpha,beta", [(1.0, 0.0), (0.5, 2.0), (0.0, 2.044)])
+def test_input_response_energy_tends_to_the_potential_flow_from_above(alpha, beta):
+    """The response to a unit rate of the upper wall velocity, B e_u, is in the continuum the
+    potential flow v = sinh(k(y + 1)) / sinh(2k), of energy coth(2k) / (8k), the least of all
+    divergence-free fields with that wall-normal velocity.  The clamped trial space cannot slip,
+    so its energy lies above that and converges to it like N^-2 (issue 8: the cause of the
+    slow theta_LQR convergence).  R does not enter."""
+    k = np.hypot(alpha, beta)
+    exact = 1.0 / (np.tanh(2 * k) * 8 * k)
+    Ns = (40, 60, 90)
+    excess = []
+    for N in Ns:
+        model = build_model(FlowParameters(alpha, beta, 1000.0, N))
+        b = model.B_internal[:, 0]
+        S = energy_factor(model, "internal")
+        excess.append(float(np.sum((S @ np.stack([b.real, b.imag], axis=1)) ** 2)) - exact)
+    assert all(e > 0 for e in excess)
+    assert 1.8 < observed_order([1 / N for N in Ns][::-1], excess[::-1]) < 2.3
 
 
 def dense_epsilon(A, Q, times):
