@@ -23,7 +23,7 @@ from threadpoolctl import threadpool_limits
 
 from .bounds import closed_loop_bound, open_loop_bound
 from .convergence import refinement_study
-from .model import FlowParameters, build_model
+from .model import DISCRETISATIONS, FlowParameters, build_model
 from .synthesis import lqr
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
@@ -83,6 +83,8 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=_discretisation, required=True,
                         help=f"Chebyshev degree, {N_MIN} <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--discretisation", choices=DISCRETISATIONS, default="galerkin",
+                        help="weak: tangential no-slip imposed weakly (LQR converges spectrally)")
 
 
 class OneLineErrorParser(argparse.ArgumentParser):
@@ -115,7 +117,8 @@ def _params(args: argparse.Namespace) -> FlowParameters:
 
 
 def _bound_at(args: argparse.Namespace, N: int) -> tuple[float, float]:
-    model = build_model(FlowParameters(args.alpha, args.beta, args.reynolds, N))
+    model = build_model(FlowParameters(args.alpha, args.beta, args.reynolds, N),
+                        discretisation=args.discretisation)
     if args.system == "ol":
         result = open_loop_bound(model)
     else:
@@ -149,7 +152,7 @@ def _bound(args: argparse.Namespace) -> dict:
 
 
 def _eigs(args: argparse.Namespace) -> dict:
-    model = build_model(_params(args))
+    model = build_model(_params(args), discretisation=args.discretisation)
     eig = np.linalg.eigvals(model.A_velocity_internal)
     eig = eig[np.argsort(-eig.real, kind="stable")]
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}

@@ -22,7 +22,7 @@ from numpy.polynomial.legendre import leggauss
 from numpy.typing import NDArray
 
 from .chebyshev import derivative_values
-from .model import PlantModel, internal_velocity_map, internal_vorticity_map, real_form
+from .model import PlantModel, real_form
 
 ENERGY_PREFACTOR = 1.0 / 8.0
 
@@ -36,7 +36,7 @@ def energy_factor(model: PlantModel, basis: str = "paper") -> NDArray[np.float64
     if basis == "paper":
         v_map, eta_map = model.velocity_map, model.vorticity_map
     elif basis == "internal":
-        v_map, eta_map = internal_velocity_map(N), internal_vorticity_map(N)
+        v_map, eta_map = model.internal_maps
     else:
         raise ValueError(f"basis must be 'paper' or 'internal', got {basis!r}")
     nodes, weights = leggauss(N + 2)

@@ -48,7 +48,9 @@ from numpy.typing import NDArray
 from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
 
 OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
-DISCRETISATIONS = ("galerkin", "collocation", "paper-points")
+DISCRETISATIONS = ("galerkin", "collocation", "paper-points", "weak")
+# the discretisations whose states carry every boundary condition of eq. 5A
+STRONG_NO_SLIP = DISCRETISATIONS[:3]
 
 
 @dataclass(frozen=True)
@@ -81,63 +83,83 @@ class FlowParameters:
 
 @dataclass(frozen=True)
 class StateLayout:
-    """Index ranges of the blocks of the complex state vector (eq. 5A)."""
+    """Index ranges of the blocks of the complex state vector (eq. 5A).
+
+    With the tangential no-slip conditions built in (every discretisation but ``"weak"``) the
+    velocity block has N - 3 coefficients and the vorticity block N - 1; with ``weak`` only
+    v(+-1) = v_u, v_l is built in, so they have N - 1 and N + 1.
+    """
 
     N: int
+    weak: bool = False
+
+    @property
+    def n_velocity(self) -> int:
+        return self.N - 1 if self.weak else self.N - 3
+
+    @property
+    def n_vorticity(self) -> int:
+        return self.N + 1 if self.weak else self.N - 1
 
     @property
     def size(self) -> int:
-        return 2 * self.N - 2
+        return self.n_velocity + self.n_vorticity + 2
 
     @property
     def velocity(self) -> slice:
-        return slice(0, self.N - 3)
+        return slice(0, self.n_velocity)
 
     @property
     def vorticity(self) -> slice:
-        return slice(self.N - 3, 2 * self.N - 4)
+        return slice(self.n_velocity, self.n_velocity + self.n_vorticity)
 
     @property
     def wall(self) -> slice:
-        return slice(2 * self.N - 4, 2 * self.N - 2)
+        return slice(self.size - 2, self.size)
 
     @property
     def interior(self) -> slice:
         """Velocity and vorticity coefficients: the states of the control-by-velocity form."""
-        return slice(0, 2 * self.N - 4)
+        return slice(0, self.size - 2)
 
 
-def velocity_coefficient_map(N: int) -> NDArray[np.float64]:
+def velocity_coefficient_map(N: int, weak: bool = False) -> NDArray[np.float64]:
     """Matrix P_v with a_v,0..N = P_v x for the full state x (boundary conditions built in).
 
-    Solves v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0 for a_v,N-3..N.
+    Solves v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0 for a_v,N-3..N; with ``weak`` only the
+    first two, for a_v,N-1 and a_v,N.
     """
-    layout = StateLayout(N)
+    layout = StateLayout(N, weak)
+    n = layout.n_velocity
     wall = wall_derivative_values(N, 1)
-    constraints = np.vstack([wall[0], wall[1]])  # rows: v(1), v(-1), Dv(1), Dv(-1)
-    kept, eliminated = constraints[:, : N - 3], constraints[:, N - 3 :]
-    rhs_wall = np.zeros((4, 2))
+    constraints = wall[0] if weak else np.vstack([wall[0], wall[1]])  # v(1), v(-1)[, Dv]
+    kept, eliminated = constraints[:, :n], constraints[:, n:]
+    rhs_wall = np.zeros((len(constraints), 2))
     rhs_wall[0, 0] = rhs_wall[1, 1] = 1.0
     solve = sla.lu_factor(eliminated)
     P = np.zeros((N + 1, layout.size))
-    P[: N - 3, layout.velocity] = np.eye(N - 3)
-    P[N - 3 :, layout.velocity] = -sla.lu_solve(solve, kept)
-    P[N - 3 :, layout.wall] = sla.lu_solve(solve, rhs_wall)
+    P[:n, layout.velocity] = np.eye(n)
+    P[n:, layout.velocity] = -sla.lu_solve(solve, kept)
+    P[n:, layout.wall] = sla.lu_solve(solve, rhs_wall)
     return P
 
 
-def vorticity_coefficient_map(N: int) -> NDArray[np.float64]:
-    """Matrix P_eta with a_eta,0..N = P_eta x; eta(+-1) = 0 eliminates a_eta,N-1 and a_eta,N."""
-    layout = StateLayout(N)
+def vorticity_coefficient_map(N: int, weak: bool = False) -> NDArray[np.float64]:
+    """Matrix P_eta with a_eta,0..N = P_eta x; eta(+-1) = 0 eliminates a_eta,N-1 and a_eta,N
+    (with ``weak`` nothing is eliminated: the states are a_eta,0..N)."""
+    layout = StateLayout(N, weak)
+    P = np.zeros((N + 1, layout.size))
+    if weak:
+        P[:, layout.vorticity] = np.eye(N + 1)
+        return P
     wall = wall_derivative_values(N, 0)[0]
     kept, eliminated = wall[:, : N - 1], wall[:, N - 1 :]
-    P = np.zeros((N + 1, layout.size))
     P[: N - 1, layout.vorticity] = np.eye(N - 1)
     P[N - 1 :, layout.vorticity] = -np.linalg.solve(eliminated, kept)
     return P
 
 
-def internal_velocity_map(N: int) -> NDArray[np.float64]:
+def internal_velocity_map(N: int, weak: bool = False) -> NDArray[np.float64]:
     """Well-conditioned velocity basis: a_v,0..N = G_v x_g for the internal state x_g.
 
     Velocity trial functions are Shen's clamped combinations
@@ -145,24 +167,36 @@ def internal_velocity_map(N: int) -> NDArray[np.float64]:
     m = 0..N-4, plus the cubics (2 +- 3y -+ y^3)/4 carrying the wall velocities v_u, v_l.  The
     paper's basis (highest coefficients eliminated) makes every trial function carry O(1)
     multiples of T_N-3..T_N, whose fourth derivatives ~N^8 cancel in smooth fields and cost
-    ~5 digits at N = 150; these functions do not.
+    ~5 digits at N = 150; these functions do not.  With ``weak``: the Dirichlet combinations
+    (T_m - T_{m+2}) / (m + 1), m = 0..N-2 (psi = 0, Dpsi free), plus the lines (1 +- y)/2.
     """
-    layout = StateLayout(N)
+    layout = StateLayout(N, weak)
     G = np.zeros((N + 1, layout.size))
-    m = np.arange(N - 3)
+    m = np.arange(layout.n_velocity)
+    upper, lower = layout.wall.start, layout.wall.start + 1
+    if weak:
+        scale = 1.0 / (m + 1.0)  # |D(T_m - T_m+2)| ~ m: energies O(1), Riccati well scaled
+        G[m, m] = scale
+        G[m + 2, m] = -scale
+        G[[0, 1], upper] = [0.5, 0.5]
+        G[[0, 1], lower] = [0.5, -0.5]
+        return G
     G[m, m] = 1.0
     G[m + 2, m] = -2.0 * (m + 2) / (m + 3)
     G[m + 4, m] = (m + 1) / (m + 3)
-    upper, lower = layout.wall.start, layout.wall.start + 1
     G[[0, 1, 3], upper] = [0.5, 9.0 / 16.0, -1.0 / 16.0]
     G[[0, 1, 3], lower] = [0.5, -9.0 / 16.0, 1.0 / 16.0]
     return G
 
 
-def internal_vorticity_map(N: int) -> NDArray[np.float64]:
-    """Well-conditioned vorticity basis: Dirichlet combinations T_m - T_{m+2}, m = 0..N-2."""
-    layout = StateLayout(N)
+def internal_vorticity_map(N: int, weak: bool = False) -> NDArray[np.float64]:
+    """Well-conditioned vorticity basis: Dirichlet combinations T_m - T_{m+2}, m = 0..N-2
+    (with ``weak``: T_0..T_N)."""
+    layout = StateLayout(N, weak)
     G = np.zeros((N + 1, layout.size))
+    if weak:
+        G[:, layout.vorticity] = np.eye(N + 1)
+        return G
     m = np.arange(N - 1)
     G[m, layout.vorticity.start + m] = 1.0
     G[m + 2, layout.vorticity.start + m] = -1.0
@@ -193,18 +227,29 @@ class PlantModel:
     discretisation: str = "galerkin"
 
     @property
+    def weak(self) -> bool:
+        """True if only v(+-1) is built into the states (``discretisation="weak"``)."""
+        return self.discretisation == "weak"
+
+    @property
     def layout(self) -> StateLayout:
-        return StateLayout(self.params.N)
+        return StateLayout(self.params.N, self.weak)
 
     @cached_property
     def velocity_map(self) -> NDArray[np.float64]:
         """P_v: Chebyshev coefficients a_v,0..N of v from a paper state (eq. 5A)."""
-        return velocity_coefficient_map(self.params.N)
+        return velocity_coefficient_map(self.params.N, self.weak)
 
     @cached_property
     def vorticity_map(self) -> NDArray[np.float64]:
         """P_eta: Chebyshev coefficients a_eta,0..N of eta from a paper state (eq. 5A)."""
-        return vorticity_coefficient_map(self.params.N)
+        return vorticity_coefficient_map(self.params.N, self.weak)
+
+    @cached_property
+    def internal_maps(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(G_v, G_eta): Chebyshev coefficients of v and eta from an internal state."""
+        N = self.params.N
+        return internal_velocity_map(N, self.weak), internal_vorticity_map(N, self.weak)
 
     @cached_property
     def from_paper(self) -> NDArray[np.float64]:
@@ -261,9 +306,15 @@ class PlantModel:
 
     @cached_property
     def collocation_points(self) -> dict[str, NDArray[np.float64]]:
-        """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N)."""
+        """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N).
+
+        The points whose values the built-in boundary conditions fix (the next-to-wall
+        velocities, the wall vorticities) are left out; with ``weak`` none are.
+        """
         N = self.params.N
         y = gauss_lobatto_points(N)
+        if self.weak:
+            return {"v": y.copy(), "eta": y.copy()}
         return {"v": np.concatenate([y[:1], y[2 : N - 1], y[N:]]), "eta": y[1:N]}
 
     @cached_property
@@ -292,7 +343,33 @@ class WeakForms:
     sq_points: NDArray[np.float64]
 
 
-def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray) -> WeakForms:
+NITSCHE_FACTOR = 2.0  # penalty / the least penalty for which the viscous forms dissipate
+
+
+def _nitsche_penalty(volume: NDArray, cross: NDArray, wall: NDArray) -> float:
+    """The least g for which volume + cross + g wall^T wall is positive semi-definite.
+
+    Bisection on the smallest eigenvalue after Jacobi scaling (the forms' entries span many
+    orders of magnitude); relative accuracy 1e-3, ample for a penalty used with a margin.
+    """
+    d = 1.0 / np.sqrt(np.diag(volume))
+    base = d[:, None] * (volume + cross) * d
+    wall_part = d[:, None] * (wall.T @ wall) * d
+
+    def dissipative(g: float) -> bool:
+        return sla.eigvalsh(base + g * wall_part, subset_by_index=[0, 0])[0] >= -1e-9
+
+    lo, hi = 0.0, 1.0
+    while not dissipative(hi):
+        lo, hi = hi, 2.0 * hi
+    while hi - lo > 1e-3 * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if dissipative(mid) else (mid, hi)
+    return hi
+
+
+def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool = False
+              ) -> WeakForms:
     """Galerkin projection in the energy inner product (test space = trial space).
 
     The OS equation is multiplied by the clamped trial functions psi_m and the Squire equation
@@ -308,32 +385,63 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray) -> WeakForms
     and its numerical abscissa in the energy norm is bounded by the continuous one (the
     Reynolds-Orr inequality, max|U'|/2 = 1 for U = 1 - y^2).  Gauss-Legendre with N + 3 nodes
     integrates every product (degree <= 2N + 2) exactly.
+
+    ``weak`` (issue 8, docs/weak_noslip.md): the trial and test functions keep only
+    v(+-1) = v_u, v_l; Dv(+-1) = 0 and eta(+-1) = 0 are imposed weakly by symmetric Nitsche
+    terms, with [f] = f(1) - f(-1) and L = D^2 - k^2,
+
+        int psi L^2 v   ->  int L psi L v - [Dpsi Lv] - [L psi Dv] + g_v sum_walls Dpsi Dv
+        -int chi L eta  ->  int (Dchi Deta + k^2 chi eta) - [chi Deta] - [Dchi eta]
+                            + g_eta sum_walls chi eta
+
+    (the first boundary term of each is the integration by parts, the second makes the form
+    symmetric; both vanish on the no-slip solution).  With each penalty NITSCHE_FACTOR times
+    the least that makes its form positive semi-definite, the viscous terms dissipate and the
+    Reynolds-Orr bound holds as before, while the slip potential flow that a transpiration
+    rate excites is in the trial space: B is exact and theta_LQR converges spectrally.
     """
     N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
-    layout = StateLayout(N)
+    layout = StateLayout(N, weak)
     nodes, weights = leggauss(N + 3)
     T = derivative_values(nodes, N, 2)
     U, dU, d2U = 1.0 - nodes**2, -2.0 * nodes, -2.0
     V = [T[p] @ G_v for p in range(3)]  # trial v, Dv, D^2v (wall-velocity functions included)
     H = [T[p] @ G_eta for p in range(3)]
-    psi = [Vp[:, layout.velocity] for Vp in V]  # clamped test functions
-    chi = [Hp[:, layout.vorticity] for Hp in H]  # Dirichlet test functions
+    psi = [Vp[:, layout.velocity] for Vp in V]  # clamped (weak: Dirichlet) test functions
+    chi = [Hp[:, layout.vorticity] for Hp in H]  # Dirichlet (weak: all) test functions
 
     def integral(test: NDArray, trial: NDArray, factor: NDArray | float = 1.0) -> NDArray:
         return test.T @ ((weights * factor)[:, None] * trial)
 
     os_mass = -(integral(psi[1], V[1]) + k2 * integral(psi[0], V[0]))
     laplacian = V[2] - k2 * V[0]
+    viscous_os = integral(psi[2] - k2 * psi[0], laplacian)
+    eta_mass = integral(chi[0], H[0])
+    viscous_sq = integral(chi[1], H[1]) + k2 * eta_mass
+    if weak:
+        wall = wall_derivative_values(N, 2)
+        sign = np.array([1.0, -1.0])[:, None]  # [f] = f(1) - f(-1)
+        Vw = [wall[p] @ G_v for p in range(3)]
+        Hw = [wall[p] @ G_eta for p in range(2)]
+        Lw = Vw[2] - k2 * Vw[0]
+        v_test, eta_test = layout.velocity, layout.vorticity
+        cross_os = -(Vw[1][:, v_test].T @ (sign * Lw) + Lw[:, v_test].T @ (sign * Vw[1]))
+        cross_sq = -(Hw[0][:, eta_test].T @ (sign * Hw[1]) + Hw[1][:, eta_test].T @ (sign * Hw[0]))
+        g_v = NITSCHE_FACTOR * _nitsche_penalty(viscous_os[:, v_test], cross_os[:, v_test],
+                                                Vw[1][:, v_test])
+        g_eta = NITSCHE_FACTOR * _nitsche_penalty(viscous_sq[:, eta_test], cross_sq[:, eta_test],
+                                                  Hw[0][:, eta_test])
+        viscous_os = viscous_os + cross_os + g_v * Vw[1][:, v_test].T @ Vw[1]
+        viscous_sq = viscous_sq + cross_sq + g_eta * Hw[0][:, eta_test].T @ Hw[0]
     os_rhs = (
         -1j * alpha * integral(psi[0], laplacian, U)
         + 1j * alpha * d2U * integral(psi[0], V[0])
-        + integral(psi[2] - k2 * psi[0], laplacian) / R
+        + viscous_os / R
     )
-    eta_mass = integral(chi[0], H[0])
     sq_mass = eta_mass[:, layout.vorticity]
     sq_rhs = (
         -1j * alpha * integral(chi[0], H[0], U)
-        - (integral(chi[1], H[1]) + k2 * eta_mass) / R
+        - viscous_sq / R
         - 1j * beta * integral(chi[0], V[0], dU)
     )
     return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes)
@@ -362,8 +470,8 @@ def _collocation(params: FlowParameters, G_v: NDArray, G_eta: NDArray, os_points
 def _weak_forms(params: FlowParameters, discretisation: str, G_v: NDArray, G_eta: NDArray
                 ) -> WeakForms:
     N = params.N
-    if discretisation == "galerkin":
-        return _galerkin(params, G_v, G_eta)
+    if discretisation in ("galerkin", "weak"):
+        return _galerkin(params, G_v, G_eta, weak=discretisation == "weak")
     if discretisation == "collocation":
         return _collocation(params, G_v, G_eta, gauss_lobatto_points(N - 2)[1:-1])
     if discretisation == "paper-points":
@@ -380,7 +488,7 @@ def _assemble(
     mass matrix move to the input side: M_v a' + M_wall u = L x.
     """
     N, alpha, beta, k2 = params.N, params.alpha, params.beta, params.k2
-    layout = StateLayout(N)
+    layout = StateLayout(N, discretisation == "weak")
     forms = _weak_forms(params, discretisation, G_v, G_eta)
     os_mass_lu = sla.lu_factor(forms.os_mass[:, layout.velocity])
 
@@ -419,8 +527,9 @@ def build_model(
     """
     if outputs not in OUTPUT_CHOICES:
         raise ValueError(f"outputs must be one of {OUTPUT_CHOICES}, got {outputs!r}")
-    N, layout = params.N, StateLayout(params.N)
-    G_v, G_eta = internal_velocity_map(N), internal_vorticity_map(N)
+    weak = discretisation == "weak"
+    N, layout = params.N, StateLayout(params.N, weak)
+    G_v, G_eta = internal_velocity_map(N, weak), internal_vorticity_map(N, weak)
     A_g, B_g, shear, forms = _assemble(params, G_v, G_eta, discretisation)
     if outputs == "both":
         C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
@@ -428,7 +537,8 @@ def build_model(
         C_g = shear[outputs]
     if shear_stress:
         C_g = C_g / params.reynolds
-    to_paper = np.vstack([G_v[: N - 3], G_eta[: N - 1], np.eye(layout.size)[layout.wall]])
+    to_paper = np.vstack([G_v[: layout.n_velocity], G_eta[: layout.n_vorticity],
+                          np.eye(layout.size)[layout.wall]])
     from_paper = np.linalg.solve(to_paper, np.eye(layout.size))
     return PlantModel(
         params=params,

@@ -1,0 +1,88 @@
+"""Issue 8: ``discretisation="weak"``, the tangential no-slip conditions imposed weakly.
+
+The strong no-slip models carry Dv(+-1) = 0 and eta(+-1) = 0 in every state, so the response
+to a transpiration rate (an irrotational flow that slips at the wall) is resolved only
+algebraically and theta_LQR converges like N^-2 at alpha != 0.  With symmetric Nitsche terms
+the trial space contains that flow: B is exact, the Reynolds-Orr bound still holds, and
+theta_LQR converges spectrally (docs/weak_noslip.md).
+"""
+
+import numpy as np
+import pytest
+
+from poiseuille_control import model as model_module
+from poiseuille_control.bounds import closed_loop_bound, open_loop_bound
+from poiseuille_control.energy import energy_factor
+from poiseuille_control.model import FlowParameters, build_model
+from poiseuille_control.synthesis import LQE_RESIDUAL_MAX, lqe, lqr
+
+from .test_energy_consistency import CASES, numerical_abscissa
+
+
+def weak(case, N):
+    return build_model(FlowParameters(*case, N), discretisation="weak")
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_weak_numerical_abscissa_obeys_reynolds_orr_and_is_the_flows(case):
+    omegas = [numerical_abscissa(weak(case, N)) for N in (24, 60, 120)]
+    assert max(omegas) <= 1.0 + 1e-10
+    strong = numerical_abscissa(build_model(FlowParameters(*case, 60)))
+    np.testing.assert_allclose(omegas[1:], strong, rtol=1e-8)  # N = 24 is short at R = 1e4
+
+
+def test_a_penalty_below_the_least_dissipative_one_breaks_reynolds_orr(monkeypatch):
+    """The penalty is what makes the weak scheme physical: at half the least value that
+    keeps the viscous forms dissipative the energy grows without bound."""
+    monkeypatch.setattr(model_module, "NITSCHE_FACTOR", 0.5)
+    assert numerical_abscissa(weak((1.0, 0.0, 1000.0), 40)) > 10.0
+
+
+@pytest.mark.parametrize("case", CASES[:4])
+def test_weak_open_loop_bound_is_the_strong_one(case):
+    a, b = open_loop_bound(weak(case, 60)), open_loop_bound(build_model(FlowParameters(*case, 60)))
+    assert a.theta == pytest.approx(b.theta, rel=1e-7)
+    assert a.t_max == pytest.approx(b.t_max, rel=1e-6)
+
+
+@pytest.mark.parametrize("alpha,beta", [(1.0, 0.0), (0.5, 2.0), (0.0, 2.044)])
+def test_weak_input_response_is_the_potential_flow(alpha, beta):
+    """B e_u is v = sinh(k(y+1))/sinh(2k), energy coth(2k)/(8k), at every N (strong no-slip:
+    N^-2 above it, tests/test_energy_consistency.py)."""
+    k = np.hypot(alpha, beta)
+    for N in (24, 60):
+        m = weak((alpha, beta, 1000.0), N)
+        b = m.B_internal[:, 0]
+        E = np.sum((energy_factor(m, "internal") @ np.stack([b.real, b.imag], axis=1)) ** 2)
+        assert E == pytest.approx(1.0 / (np.tanh(2 * k) * 8 * k), rel=1e-10)
+
+
+@pytest.mark.parametrize("case", [(1.0, 0.0, 1000.0), (1.0, 1.0, 1000.0)])
+def test_weak_lqr_bound_converges_to_1e6_at_alpha_nonzero(case):
+    """The criterion of issue 8 that the strong no-slip models miss (2e-4 here)."""
+    bounds = []
+    for N in (60, 100, 150):
+        m = weak(case, N)
+        bounds.append(closed_loop_bound(m, lqr(m, 128.0).K_complex))
+    theta = np.array([b.theta for b in bounds])
+    t_max = np.array([b.t_max for b in bounds])
+    np.testing.assert_allclose(theta, theta[-1], rtol=1e-6)
+    np.testing.assert_allclose(t_max, t_max[-1], rtol=1e-6)
+
+
+def test_weak_lqr_at_the_papers_point_is_the_strong_one_converged():
+    m = weak((0.0, 2.044, 5000.0), 40)
+    theta = closed_loop_bound(m, lqr(m, 128.0).K_complex).theta
+    strong = build_model(FlowParameters(0.0, 2.044, 5000.0, 100))
+    assert theta == pytest.approx(closed_loop_bound(strong, lqr(strong, 128.0).K_complex).theta,
+                                  rel=1e-6)
+
+
+def test_weak_states_carry_the_wall_velocity_and_the_estimator_designs():
+    m = weak((0.0, 2.044, 5000.0), 30)
+    assert m.layout.size == 2 * 30 + 2 and m.collocation_transform.shape == (62, 62)
+    x = np.random.default_rng(0).standard_normal(m.layout.size) + 0j
+    p = m.profiles(x, np.array([1.0, -1.0]))
+    np.testing.assert_allclose(p["v"], x[m.layout.wall], atol=1e-12)  # v(+-1) built in
+    est = lqe(m, 2.0**-6, "tuned-outer")
+    assert est.riccati.residual < LQE_RESIDUAL_MAX and est.poles.real.max() < 0
