@@ -26,7 +26,12 @@ options are kept for comparison: ``"collocation"`` puts OS at the N - 3 interior
 Gauss-Lobatto points of degree N - 2 (free of spurious complex modes at alpha = 0) and
 ``"paper-points"`` at cos(pi k/N), k = 2..N-2 (the paper's wording); both put Squire at the
 N - 1 interior points cos(pi k/N).  Their numerical abscissa in the energy norm grows like
-N^4, which makes bounds at alpha != 0 garbage.
+N^4, which makes bounds at alpha != 0 garbage.  ``"weak"`` is the Galerkin projection with only
+v(+-1) = v_u, v_l built into the states (x = [a_v,0..N-2 | a_eta,0..N | v_u | v_l], length
+2N + 2) and Dv(+-1) = 0, eta(+-1) = 0 imposed by symmetric Nitsche terms (see _galerkin): the
+same Reynolds-Orr bound, but the slip flow that a transpiration rate excites is in the trial
+space, so theta_LQR converges spectrally at alpha != 0, where the strong no-slip models
+converge like N^-2 (docs/weak_noslip.md).
 
 Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise component,
 default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.  They are shear
