@@ -4,7 +4,8 @@ case:
   beta: 2.044
   reynolds: 5000.0
 outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
-discretisation: galerkin     # model (issue 8): galerkin (energy-consistent) | collocation | paper-points
+discretisation: galerkin     # model (issue 8): galerkin (energy-consistent, eq. 5A states) | weak
+                             # (tangential no-slip weak: LQR converges spectrally) | collocation | paper-points
 shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
 threads: 1
 published: data/published.yaml   # the paper's numbers, each with its source
