@@ -23,7 +23,7 @@ from threadpoolctl import threadpool_limits
 
 from .bounds import closed_loop_bound, open_loop_bound
 from .convergence import refinement_study
-from .model import DISCRETISATIONS, FlowParameters, build_model
+from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import lqr
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
@@ -66,7 +66,7 @@ def _integer(name: str, minimum: int):
     return parse
 
 
-def _discretisation(text: str) -> int:
+def _degree(text: str) -> int:
     value = _integer("N", N_MIN)(text)
     if value > N_MAX:
         raise argparse.ArgumentTypeError(
@@ -80,7 +80,7 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--alpha", type=_finite_float("alpha"), required=True)
     parser.add_argument("--beta", type=_finite_float("beta"), required=True)
     parser.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
-    parser.add_argument("--N", type=_discretisation, required=True,
+    parser.add_argument("--N", type=_degree, required=True,
                         help=f"Chebyshev degree, {N_MIN} <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--discretisation", choices=DISCRETISATIONS, default="galerkin",
@@ -112,13 +112,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _params(args: argparse.Namespace) -> FlowParameters:
-    return FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
+def _model(args: argparse.Namespace, N: int | None = None) -> PlantModel:
+    """The model of the command's flow arguments, at degree ``N`` (default ``--N``)."""
+    params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N if N is None else N)
+    return build_model(params, discretisation=args.discretisation)
 
 
 def _bound_at(args: argparse.Namespace, N: int) -> tuple[float, float]:
-    model = build_model(FlowParameters(args.alpha, args.beta, args.reynolds, N),
-                        discretisation=args.discretisation)
+    model = _model(args, N)
     if args.system == "ol":
         result = open_loop_bound(model)
     else:
@@ -152,7 +153,7 @@ def _bound(args: argparse.Namespace) -> dict:
 
 
 def _eigs(args: argparse.Namespace) -> dict:
-    model = build_model(_params(args), discretisation=args.discretisation)
+    model = _model(args)
     eig = np.linalg.eigvals(model.A_velocity_internal)
     eig = eig[np.argsort(-eig.real, kind="stable")]
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
@@ -190,7 +191,7 @@ def _add_optimal_parser(sub) -> None:
     """``optimal``: the worst (alpha, beta) at one R (grid maximum refined by L-BFGS-B)."""
     optimal = sub.add_parser("optimal", help="wavenumber pair of the largest theta at R")
     optimal.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
-    optimal.add_argument("--N", type=_discretisation, required=True, help="Chebyshev degree")
+    optimal.add_argument("--N", type=_degree, required=True, help="Chebyshev degree")
     optimal.add_argument("--system", choices=("ol", "lqr"), default="ol")
     optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
     optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)

@@ -399,8 +399,9 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
         -int chi L eta  ->  int (Dchi Deta + k^2 chi eta) - [chi Deta] - [Dchi eta]
                             + g_eta sum_walls chi eta
 
-    (the first boundary term of each is the integration by parts, the second makes the form
-    symmetric; both vanish on the no-slip solution).  With each penalty NITSCHE_FACTOR times
+    (the first boundary term of each is the integration by parts, which the test functions no
+    longer remove; the second makes the form symmetric and, like the penalty, vanishes on the
+    no-slip solution, so the scheme stays consistent).  With each penalty NITSCHE_FACTOR times
     the least that makes its form positive semi-definite, the viscous terms dissipate and the
     Reynolds-Orr bound holds as before, while the slip potential flow that a transpiration
     rate excites is in the trial space: B is exact and theta_LQR converges spectrally.
@@ -485,7 +486,8 @@ def _weak_forms(params: FlowParameters, discretisation: str, G_v: NDArray, G_eta
 
 
 def _assemble(
-    params: FlowParameters, G_v: NDArray, G_eta: NDArray, discretisation: str
+    params: FlowParameters, layout: StateLayout, G_v: NDArray, G_eta: NDArray,
+    discretisation: str
 ) -> tuple[NDArray, NDArray, dict[str, NDArray], WeakForms]:
     """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x.
 
@@ -493,7 +495,6 @@ def _assemble(
     mass matrix move to the input side: M_v a' + M_wall u = L x.
     """
     N, alpha, beta, k2 = params.N, params.alpha, params.beta, params.k2
-    layout = StateLayout(N, discretisation == "weak")
     forms = _weak_forms(params, discretisation, G_v, G_eta)
     os_mass_lu = sla.lu_factor(forms.os_mass[:, layout.velocity])
 
@@ -535,7 +536,7 @@ def build_model(
     weak = discretisation == "weak"
     N, layout = params.N, StateLayout(params.N, weak)
     G_v, G_eta = internal_velocity_map(N, weak), internal_vorticity_map(N, weak)
-    A_g, B_g, shear, forms = _assemble(params, G_v, G_eta, discretisation)
+    A_g, B_g, shear, forms = _assemble(params, layout, G_v, G_eta, discretisation)
     if outputs == "both":
         C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
     else:
