@@ -7,7 +7,7 @@ import jsonschema
 import yaml
 from snakemake.utils import validate
 from poiseuille_control.plots import PAPER_FIGURES
-from poiseuille_control.runnames import study_input
+from poiseuille_control.runnames import run_name, study_input
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
@@ -130,7 +130,7 @@ def check_times(cfg: dict) -> None:
                 f"{g['stretching']:g} differs from cfd.grid.stretching = "
                 f"{grid['stretching']:g} (the study refines one family of grids)",
             )
-    names = [f"{system}_m{m}" for system, multiples in cfd["runs"].items() for m in multiples]
+    names = [run_name(system, m) for system, multiples in cfd["runs"].items() for m in multiples]
     for name in cfd["convergence"].get("to_t_end", []):
         if name not in names:
             refuse("cfd.convergence.to_t_end", f"{name!r} is not one of cfd.runs ({names})")
@@ -220,7 +220,7 @@ CONV = CFD["convergence"]
 
 def study_t_end(wc):
     """A study member's end: the window, or cfd.t_end for the runs in to_t_end."""
-    if f"{wc.system}_m{wc.m}" in CONV.get("to_t_end", []):
+    if run_name(wc.system, wc.m) in CONV.get("to_t_end", []):
         return CFD["t_end"]
     return CFD["table_window"]
 
@@ -233,7 +233,7 @@ def table3_inputs():
     """Every production run and its study members, named as cfd_tables reads them."""
     inputs = {}
     for system, m in CFD_RUNS:
-        run = f"{system}_m{m}"
+        run = run_name(system, m)
         inputs[run] = f"{RESULTS}/cfd/{run}.h5"
         members = [("grid", i) for i in range(len(CONV["grids"]))]
         members += [("dt", i) for i in range(len(CONV["dt"]))]
