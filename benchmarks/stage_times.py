@@ -17,7 +17,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-import h5py
+from poiseuille_control.artefacts import read_h5
 
 STAGES = [
     ("model", "model build"), ("open_loop_bound", "open-loop bound"),
@@ -52,8 +52,8 @@ def cfd_speed(results: Path) -> None:
         path = Path(artefact) if Path(artefact).is_absolute() else results.parent / artefact
         if not path.exists() or int(steps) == 0:
             continue
-        with h5py.File(path, "r") as f:
-            ny, nz, dt = int(f.attrs["ny"]), int(f.attrs["nz"]), float(f.attrs["dt"])
+        attrs = read_h5(path)[1]
+        ny, nz, dt = int(attrs["ny"]), int(attrs["nz"]), float(attrs["dt"])
         per_step = float(seconds) / int(steps)
         rows.append((log.stem.removeprefix("cfd_"), ny, nz, dt, int(steps), float(seconds),
                      per_step, ny * nz / per_step))
