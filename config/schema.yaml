@@ -52,7 +52,7 @@ properties:
   outputs:
     enum: [streamwise, spanwise, both]
   discretisation:
-    enum: [galerkin, collocation, paper-points, weak]
+    enum: [weak, galerkin, collocation, paper-points]
   shear_stress:
     type: boolean
   threads:

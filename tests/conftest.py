@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from poiseuille_control.model import FlowParameters, PlantModel, build_model
+from poiseuille_control.model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 
 REPO = Path(__file__).resolve().parents[1]
 PUBLISHED = REPO / "data" / "published.yaml"
@@ -23,6 +23,8 @@ def published() -> dict:
 
 
 @cache
-def paper_model(N: int, outputs: str = "streamwise") -> PlantModel:
+def paper_model(N: int, outputs: str = "streamwise", discretisation: str = DISCRETISATIONS[0]
+                ) -> PlantModel:
     """The paper's test case alpha = 0, beta = 2.044, R = 5000 at discretisation N."""
-    return build_model(FlowParameters(0.0, 2.044, 5000.0, N), outputs=outputs)
+    return build_model(FlowParameters(0.0, 2.044, 5000.0, N), outputs=outputs,
+                       discretisation=discretisation)

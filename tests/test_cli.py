@@ -32,16 +32,17 @@ def test_lqr_bound_json(capsys, published):
 def test_eigs_json_least_stable_first(capsys):
     main(["eigs", "--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "60", "--json"])
     eig = json.loads(capsys.readouterr().out)["eigenvalues"]
-    assert len(eig) == 2 * 60 - 4
+    assert len(eig) == 2 * 60  # weak (default): 2N + 2 states less the two wall velocities
     assert eig[0][0] == pytest.approx(0.00373967, abs=1e-7)  # Orszag's unstable mode
     assert all(a[0] >= b[0] for a, b in zip(eig, eig[1:], strict=False))
 
 
 def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
-    """Issue 8: theta_LQR at alpha != 0 converges only algebraically in N.  --N-study makes
-    N the finest of N, 2N/3, N/2 and gives its uncertainty, which must cover the change to a
-    finer N; the extrapolation must lie nearer the finer result than N's own value does."""
-    flow = ["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--system", "lqr"]
+    """Issue 8: with every BC in the states (galerkin) theta_LQR at alpha != 0 converges only
+    algebraically in N.  --N-study makes N the finest of N, 2N/3, N/2 and gives its
+    uncertainty, which must cover the change to a finer N."""
+    flow = ["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--system", "lqr",
+            "--discretisation", "galerkin"]
     main(["bound", *flow, "--N", "40", "--N-study", "--json"])
     out = json.loads(capsys.readouterr().out)
     study = out["N_study"]
@@ -55,6 +56,18 @@ def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
     main(["bound", *flow, "--N", "40", "--N-study"])
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 3 and lines[1].startswith("N study (N = 40, 27, 20), theta: richardson")
+
+
+def test_n_study_of_the_default_model_is_converged_at_alpha_nonzero(capsys):
+    """The weak default converges spectrally with control: at N = 40 the N-study uncertainty
+    and the change to N = 80 are both below 1e-6 of theta_LQR."""
+    flow = ["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--system", "lqr"]
+    main(["bound", *flow, "--N", "40", "--N-study", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    main(["bound", *flow, "--N", "80", "--json"])
+    finer = json.loads(capsys.readouterr().out)["theta"]
+    assert out["N_study"]["theta"]["uncertainty"] < 1e-6 * finer
+    assert abs(finer - out["theta"]) < 1e-6 * finer
 
 
 def test_n_study_needs_room_below_n():

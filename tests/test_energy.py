@@ -12,7 +12,7 @@ from poiseuille_control.energy import (
     max_wall_normal_velocity,
     state_energy,
 )
-from poiseuille_control.model import FlowParameters, build_model, real_vector
+from poiseuille_control.model import DISCRETISATIONS, FlowParameters, build_model, real_vector
 
 Y = P([0, 1])
 
@@ -24,7 +24,9 @@ def state_from_fields(model, v: P, eta: P) -> np.ndarray:
     ce = np.zeros(N + 1, complex)
     cv[: v.degree() + 1] = C.poly2cheb(v.coef)
     ce[: eta.degree() + 1] = C.poly2cheb(eta.coef)
-    return np.concatenate([cv[: N - 3], ce[: N - 1], [v(1.0), v(-1.0)]]), cv, ce
+    layout = model.layout
+    return np.concatenate([cv[: layout.n_velocity], ce[: layout.n_vorticity],
+                           [v(1.0), v(-1.0)]]), cv, ce
 
 
 def exact_energy(v: P, eta: P, alpha: float, beta: float) -> float:
@@ -50,11 +52,12 @@ CLOSED_LOOP = (  # v(1) = 1.1, v(-1) = 0.3, Dv(+-1) = 0
 )
 
 
+@pytest.mark.parametrize("discretisation", DISCRETISATIONS)
 @pytest.mark.parametrize("fields", [OPEN_LOOP, CLOSED_LOOP], ids=["open-loop", "closed-loop"])
 @pytest.mark.parametrize("alpha,beta", [(0.0, 2.044), (1.3, 0.6)])
-def test_energy_of_polynomial_fields_is_exact(fields, alpha, beta):
+def test_energy_of_polynomial_fields_is_exact(fields, alpha, beta, discretisation):
     v, eta = fields
-    m = build_model(FlowParameters(alpha, beta, 1000.0, 14))
+    m = build_model(FlowParameters(alpha, beta, 1000.0, 14), discretisation=discretisation)
     x, cv, ce = state_from_fields(m, v, eta)
     # the boundary conditions rebuild the discarded highest coefficients exactly
     np.testing.assert_allclose(m.velocity_map @ x, cv, atol=1e-13)

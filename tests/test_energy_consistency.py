@@ -2,9 +2,10 @@
 
 Reynolds-Orr: dE/dt <= max|U'| E = 2E for U = 1 - y^2, so the numerical abscissa of the
 open-loop operator in the energy norm, max eig((A~ + A~^H)/2) with A~ = Q^1/2 A Q^-1/2, is at
-most 1.  The Galerkin default inherits that exactly; the strong-form collocation options do
-not (kept only for comparison).  The transient growth then converges in N and agrees with an
-independent, textbook discretisation (tests/reference_os.py) and with the literature.
+most 1.  The Galerkin projections (weak, the default, and galerkin) inherit that exactly;
+the strong-form collocation options do not (kept only for comparison).  The transient growth
+then converges in N and agrees with an independent, textbook discretisation
+(tests/reference_os.py) and with the literature.
 """
 
 import numpy as np
@@ -64,27 +65,28 @@ def test_open_loop_bound_converges_in_N(case):
     np.testing.assert_allclose(t_max, t_max[-1], rtol=1e-6)
 
 
-def test_lqr_bound_converges_in_N_at_the_papers_point():
-    case = (0.0, 2.044, 5000.0)
-    theta, t_max = [], []
+@pytest.mark.parametrize("case", CASES)
+def test_lqr_bound_converges_in_N(case):
+    """Issue 8's criterion for the default model: theta_LQR and t_max to 1e-6 between
+    N = 60, 100 and 150 on the whole test set (measured <= 2.5e-8).  The strong no-slip
+    models miss it at alpha != 0 (2e-4 at (1, 0, 1000), below)."""
+    bounds = []
     for N in (60, 100, 150):
         model = build_model(FlowParameters(*case, N))
-        b = closed_loop_bound(model, lqr(model, 128.0).K_complex)
-        theta.append(b.theta)
-        t_max.append(b.t_max)
-    np.testing.assert_allclose(theta, theta[-1], rtol=1e-6)
-    # t_max of the flat peak: 1.6e-6 between N = 60 and 150 (README, issue 8)
-    np.testing.assert_allclose(t_max, t_max[-1], rtol=2e-6)
+        bounds.append(closed_loop_bound(model, lqr(model, 128.0).K_complex))
+    np.testing.assert_allclose([b.theta for b in bounds], bounds[-1].theta, rtol=1e-6)
+    np.testing.assert_allclose([b.t_max for b in bounds], bounds[-1].t_max, rtol=1e-6)
 
 
 def test_lqr_bound_for_a_two_dimensional_wave_converges_algebraically():
-    """At alpha != 0 the closed-loop bound converges only like N^-2 (README, issue 8): the
+    """With every BC in the states (galerkin), at alpha != 0 the closed-loop bound converges
+    only like N^-2 (README, issue 8): the
     impulsive response to a wall-velocity rate is irrotational and slips at the wall, which
     no-slip (clamped) trial functions resolve only algebraically."""
     Ns = (40, 60, 90)
     theta = []
     for N in Ns:
-        model = build_model(FlowParameters(1.0, 0.0, 1000.0, N))
+        model = build_model(FlowParameters(1.0, 0.0, 1000.0, N), discretisation="galerkin")
         theta.append(closed_loop_bound(model, lqr(model, 128.0).K_complex).theta)
     assert 1.5 < observed_order([1 / N for N in Ns][::-1], theta[::-1]) < 2.5
     assert abs(theta[2] - theta[1]) / theta[2] < 1e-3
@@ -102,7 +104,7 @@ def test_input_response_energy_tends_to_the_potential_flow_from_above(alpha, bet
     Ns = (40, 60, 90)
     excess = []
     for N in Ns:
-        model = build_model(FlowParameters(alpha, beta, 1000.0, N))
+        model = build_model(FlowParameters(alpha, beta, 1000.0, N), discretisation="galerkin")
         b = model.B_internal[:, 0]
         S = energy_factor(model, "internal")
         excess.append(float(np.sum((S @ np.stack([b.real, b.imag], axis=1)) ** 2)) - exact)

@@ -87,9 +87,9 @@ def test_estimator_error_obeys_the_separation_principle(with_regulator):
     x0 = open_loop_bound(m).x_worst
     sim = simulate_estimator(m, est.L_complex, x0, 0.5, 200.0, K)
     assert sim["E_est"][0] == 0.0 and sim["E_error"][0] == pytest.approx(sim["E"][0])
-    A_err = m.A - est.L_complex @ m.C
+    A_err = m.estimator_error(est.L_complex)
     for k in (10, 100, 400):
-        e = sla.expm(A_err * sim["t"][k]) @ x0
+        e = m.to_paper @ sla.expm(A_err * sim["t"][k]) @ m.from_paper @ x0
         assert sim["E_error"][k] == pytest.approx(state_energy(m, e), rel=1e-6)
 
 

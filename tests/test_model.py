@@ -6,9 +6,11 @@ from numpy.polynomial import chebyshev as C
 from scipy.optimize import brentq
 
 from poiseuille_control.model import (
+    STRONG_NO_SLIP,
     FlowParameters,
     build_model,
     complex_form,
+    no_slip_embedding,
     real_form,
     real_vector,
 )
@@ -40,15 +42,19 @@ def closest(values: np.ndarray, targets: np.ndarray) -> np.ndarray:
     return np.array([values[np.argmin(np.abs(values - t))] for t in targets])
 
 
-def test_state_layout_and_shapes():
-    m = paper_model(30)
-    assert m.A.shape == (58, 58) and m.B.shape == (58, 2) and m.C.shape == (2, 58)
-    assert m.A_velocity.shape == (56, 56)
-    assert build_model(FlowParameters(0, 2, 100, 12), outputs="both").C.shape == (4, 22)
+@pytest.mark.parametrize("discretisation,size", [("weak", 62), ("galerkin", 58)])
+def test_state_layout_and_shapes(discretisation, size):
+    """2N + 2 states with only v(+-1) built in (weak, the default), 2N - 2 with every BC."""
+    m = paper_model(30, discretisation=discretisation)
+    assert m.A.shape == (size, size) and m.B.shape == (size, 2) and m.C.shape == (2, size)
+    assert m.A_velocity.shape == (size - 2, size - 2)
+    both = build_model(FlowParameters(0, 2, 100, 12), outputs="both", discretisation=discretisation)
+    assert both.C.shape == (4, size - 36)
 
 
-def test_every_state_satisfies_the_boundary_conditions():
-    m = paper_model(40)
+@pytest.mark.parametrize("discretisation", STRONG_NO_SLIP)
+def test_every_state_satisfies_the_boundary_conditions(discretisation):
+    m = paper_model(40, discretisation=discretisation)
     x = random_state(m)
     walls = m.profiles(x, np.array([1.0, -1.0]))
     np.testing.assert_allclose(walls["v"], x[m.layout.wall], atol=1e-12)
@@ -56,6 +62,22 @@ def test_every_state_satisfies_the_boundary_conditions():
     np.testing.assert_allclose(walls["eta"], 0, atol=1e-12)
     np.testing.assert_allclose(walls["u"], 0, atol=1e-10)
     np.testing.assert_allclose(walls["w"], 0, atol=1e-10)
+
+
+def test_weak_states_carry_the_wall_velocities_and_embed_every_no_slip_state():
+    """weak: v(+-1) = v_u, v_l for every state; a strong state's field is a weak state's."""
+    weak, strong = paper_model(40), paper_model(40, discretisation="galerkin")
+    x = random_state(weak)
+    y = np.linspace(-1.0, 1.0, 9)
+    walls = weak.profiles(x, np.array([1.0, -1.0]))
+    np.testing.assert_allclose(walls["v"], x[weak.layout.wall], atol=1e-12)
+    assert np.abs(walls["dv"]).min() > 1e-3  # the tangential conditions are not built in
+    x_strong = random_state(strong)
+    embedded, original = weak.profiles(no_slip_embedding(40, True) @ x_strong, y), \
+        strong.profiles(x_strong, y)
+    for name in ("v", "dv", "eta"):
+        scale = np.abs(original[name]).max()
+        np.testing.assert_allclose(embedded[name], original[name], atol=1e-12 * scale)
 
 
 def equation_residuals(m, x, u, y):
@@ -95,10 +117,10 @@ def test_collocation_equations_hold_at_their_points(alpha, beta, R, discretisati
 
 @pytest.mark.parametrize("alpha,beta,R", [(0.0, 2.044, 5000.0), (1.0, 0.7, 800.0), (2.0, 0, 500)])
 def test_galerkin_residual_is_orthogonal_to_the_test_space(alpha, beta, R):
-    """Galerkin (default): the OS residual is L2-orthogonal to every clamped polynomial of
+    """Galerkin: the OS residual is L2-orthogonal to every clamped polynomial of
     degree <= N and the Squire residual to every Dirichlet one, for any state and input."""
     N = 24
-    m = build_model(FlowParameters(alpha, beta, R, N))
+    m = build_model(FlowParameters(alpha, beta, R, N), discretisation="galerkin")
     x, u = random_state(m), RNG.standard_normal(2) + 1j * RNG.standard_normal(2)
     y, w = np.polynomial.legendre.leggauss(2 * N)
     os_res, sq_res, os_scale, sq_scale = equation_residuals(m, x, u, y)
@@ -120,7 +142,8 @@ def test_shear_stress_outputs_are_the_rates_over_R():
 
 def test_outputs_are_wall_shear_of_the_beta_mode():
     alpha, beta = 0.5, 2.0
-    m = build_model(FlowParameters(alpha, beta, 1000.0, 20), outputs="both")
+    m = build_model(FlowParameters(alpha, beta, 1000.0, 20), outputs="both",
+                    discretisation="galerkin")
     x = random_state(m)
     v_c, eta_c = m.velocity_map @ x, m.vorticity_map @ x
     walls = np.array([1.0, -1.0])
@@ -132,9 +155,25 @@ def test_outputs_are_wall_shear_of_the_beta_mode():
     np.testing.assert_allclose(m.C @ x, np.concatenate([du, dw]), rtol=1e-10)
 
 
+def test_weak_outputs_are_the_wall_shear_of_no_slip_fields_and_the_nitsche_flux_otherwise():
+    """weak: C is the consistent flux D^2 v - n g_v Dv, D eta - n g_eta eta (n outward), which
+    is the plain wall shear wherever no-slip holds, i.e. on every embedded strong state."""
+    params = FlowParameters(0.5, 2.0, 1000.0, 20)
+    weak = build_model(params, outputs="both")
+    strong = build_model(params, outputs="both", discretisation="galerkin")
+    x = random_state(strong)
+    np.testing.assert_allclose(weak.C @ no_slip_embedding(20, True) @ x, strong.C @ x,
+                               rtol=1e-10)
+    slip = random_state(weak)
+    walls = weak.profiles(slip, np.array([1.0, -1.0]), max_order=2)
+    plain = 1j * (0.5 * walls["d2v"] - 2.0 * 0.0) / 4.25
+    assert np.abs(weak.C[:2] @ slip - plain).max() > 1e-3 * np.abs(plain).max()
+
+
+@pytest.mark.parametrize("discretisation", ["weak", "galerkin"])
 @pytest.mark.parametrize("N", [30, 60, 100])
-def test_alpha_zero_spectrum_is_real_and_stable(N):
-    eig = np.linalg.eigvals(paper_model(N).A_velocity)
+def test_alpha_zero_spectrum_is_real_and_stable(N, discretisation):
+    eig = np.linalg.eigvals(paper_model(N, discretisation=discretisation).A_velocity_internal)
     assert np.all(eig.real < 0)
     assert np.max(np.abs(eig.imag) / np.abs(eig)) < 1e-9, "spurious complex eigenvalues"
 
@@ -151,7 +190,7 @@ def test_squire_eigenvalues_exact():
     exact = -(beta**2 + (n * np.pi / 2) ** 2) / R
     squire = np.linalg.eigvals(m.A[sl_eta, sl_eta]).real
     np.testing.assert_allclose(closest(squire, exact), exact, rtol=1e-9)
-    full = np.linalg.eigvals(m.A_velocity).real
+    full = np.linalg.eigvals(m.A_velocity_internal).real
     np.testing.assert_allclose(closest(full, exact), exact, rtol=1e-8)
 
 
@@ -185,19 +224,22 @@ def test_squire_transformation_of_three_dimensional_modes():
     np.testing.assert_allclose(closest(eig3, os2), os2, rtol=1e-8)
 
 
+@pytest.mark.parametrize("discretisation", ["weak", "galerkin"])
 @pytest.mark.parametrize("N", [100, 150])
-def test_accurate_at_large_N(N):
+def test_accurate_at_large_N(N, discretisation):
     """Round-off does not grow with N: at N = 100 and 150 the 12 slowest OS and 15 slowest
-    Squire eigenvalues are still analytic to 1e-9."""
+    Squire eigenvalues are still analytic to 1e-9 in the internal basis, and to 1e-8 in the
+    paper's states (the transform costs the weak layout a digit at N = 150)."""
     R, beta = 5000.0, 2.044
-    m = paper_model(N)
+    m = paper_model(N, discretisation=discretisation)
     sl_v, sl_eta = m.layout.velocity, m.layout.vorticity
     exact_os = -(beta**2 + os_roots(beta, 12) ** 2) / R
     exact_sq = -(beta**2 + (np.arange(1, 16) * np.pi / 2) ** 2) / R
-    os_eig = np.linalg.eigvals(m.A[sl_v, sl_v]).real
-    sq_eig = np.linalg.eigvals(m.A[sl_eta, sl_eta]).real
-    np.testing.assert_allclose(closest(os_eig, exact_os), exact_os, rtol=1e-9)
-    np.testing.assert_allclose(closest(sq_eig, exact_sq), exact_sq, rtol=1e-9)
+    for A, rtol in ((m.A_internal, 1e-9), (m.A, 1e-8)):
+        os_eig = np.linalg.eigvals(A[sl_v, sl_v]).real
+        sq_eig = np.linalg.eigvals(A[sl_eta, sl_eta]).real
+        np.testing.assert_allclose(closest(os_eig, exact_os), exact_os, rtol=rtol)
+        np.testing.assert_allclose(closest(sq_eig, exact_sq), exact_sq, rtol=rtol)
 
 
 def test_paper_and_internal_bases_are_the_same_system():
@@ -209,15 +251,17 @@ def test_paper_and_internal_bases_are_the_same_system():
     np.testing.assert_allclose(m.C @ m.to_paper, m.C_internal, rtol=1e-10, atol=1e-10)
 
 
-def test_collocation_transform():
-    m = paper_model(20)
+@pytest.mark.parametrize("discretisation,n_v", [("weak", 21), ("galerkin", 19)])
+def test_collocation_transform(discretisation, n_v):
+    """X_cp omits the points whose values the built-in BCs fix (none with weak)."""
+    m = paper_model(20, discretisation=discretisation)
     x = random_state(m)
     Xcp = m.collocation_transform @ x
     pts = m.collocation_points
-    assert pts["v"][0] == 1.0 and pts["v"][-1] == -1.0 and len(pts["v"]) == 19
-    np.testing.assert_allclose(Xcp[:19], m.profiles(x, pts["v"])["v"], atol=1e-12)
-    np.testing.assert_allclose(Xcp[19:], m.profiles(x, pts["eta"])["eta"], atol=1e-12)
-    np.testing.assert_allclose(Xcp[[0, 18]], x[m.layout.wall], atol=1e-12)
+    assert pts["v"][0] == 1.0 and pts["v"][-1] == -1.0 and len(pts["v"]) == n_v
+    np.testing.assert_allclose(Xcp[:n_v], m.profiles(x, pts["v"])["v"], atol=1e-12)
+    np.testing.assert_allclose(Xcp[n_v:], m.profiles(x, pts["eta"])["eta"], atol=1e-12)
+    np.testing.assert_allclose(Xcp[[0, n_v - 1]], x[m.layout.wall], atol=1e-12)
     assert np.linalg.cond(m.collocation_transform) < 1e6
 
 

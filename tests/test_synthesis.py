@@ -92,7 +92,7 @@ def test_lqr_bound_converged_by_N_30():
 
 
 def _walls(m):
-    return [0, len(m.collocation_points["v"]) - 1]  # v(+1), v(-1) in X_cp (eq. 14A)
+    return [0, len(m.noise_points["v"]) - 1]  # v(+1), v(-1) in the no-slip X_cp (eq. 14A)
 
 
 @pytest.mark.parametrize("kind", synthesis.PROCESS_NOISE_CHOICES)
@@ -116,7 +116,7 @@ def test_eq16_vanishes_at_the_walls_so_the_wall_variance_is_all_they_get():
 def test_wall_velocities_inside_the_rank_one_vector():
     """'tuned-outer-walls': the velocity block stays rank one, now with g_wall = sqrt(var)."""
     m = paper_model(16)
-    n_v = len(m.collocation_points["v"])
+    n_v = len(m.noise_points["v"])
     W = synthesis.process_noise(m, "tuned-outer-walls", wall_variance=1e-3)
     block = W[:n_v, :n_v]
     assert np.linalg.matrix_rank(block, tol=1e-12) == 1
@@ -131,7 +131,7 @@ def test_wall_velocities_inside_the_rank_one_vector():
 def test_uniform_walls_replaces_the_wall_variances_only():
     m = paper_model(16)
     W = synthesis.process_noise(m, "uniform-walls", wall_variance=1e-3)
-    expected = np.ones(m.layout.size)
+    expected = np.ones(len(m.noise_points["v"]) + len(m.noise_points["eta"]))
     expected[_walls(m)] = 1e-3
     np.testing.assert_array_equal(W, np.diag(expected))
 
@@ -154,6 +154,19 @@ def test_lqe_gain_does_not_depend_on_the_design_basis():
     np.testing.assert_allclose(paper.L_complex, cp.L_complex, rtol=0,
                                atol=1e-6 * np.abs(cp.L_complex).max())
     assert np.all(cp.poles.real < 0)
+
+
+def test_weak_model_receives_the_no_slip_models_noise_fields():
+    """W lives on the no-slip X_cp: the weak model's noise directions are the very fields of
+    the strong model's T_cp^-1, so the two estimators are one design (docs/weak_noslip.md)."""
+    weak, strong = paper_model(24), paper_model(24, discretisation="galerkin")
+    assert strong.noise_points["v"].tolist() == strong.collocation_points["v"].tolist()
+    y = np.linspace(-1.0, 1.0, 31)
+    fields_weak = weak.profiles(weak.to_paper @ weak.noise_fields, y)
+    fields_strong = strong.profiles(np.linalg.inv(strong.collocation_transform), y)
+    for name in ("v", "dv", "eta"):
+        scale = np.abs(fields_strong[name]).max()
+        np.testing.assert_allclose(fields_weak[name], fields_strong[name], atol=1e-10 * scale)
 
 
 def test_lqe_on_the_control_by_velocity_plant_leaves_the_walls_alone():

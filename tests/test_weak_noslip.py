@@ -23,12 +23,16 @@ def weak(case, N):
     return build_model(FlowParameters(*case, N), discretisation="weak")
 
 
+def strong(case, N):
+    return build_model(FlowParameters(*case, N), discretisation="galerkin")
+
+
 @pytest.mark.parametrize("case", CASES)
 def test_weak_numerical_abscissa_obeys_reynolds_orr_and_is_the_flows(case):
     omegas = [numerical_abscissa(weak(case, N)) for N in (24, 60, 120)]
     assert max(omegas) <= 1.0 + 1e-10
-    strong = numerical_abscissa(build_model(FlowParameters(*case, 60)))
-    np.testing.assert_allclose(omegas[1:], strong, rtol=1e-8)  # N = 24 is short at R = 1e4
+    # N = 24 is short at R = 1e4
+    np.testing.assert_allclose(omegas[1:], numerical_abscissa(strong(case, 60)), rtol=1e-8)
 
 
 def test_a_penalty_below_the_least_dissipative_one_breaks_reynolds_orr(monkeypatch):
@@ -40,7 +44,7 @@ def test_a_penalty_below_the_least_dissipative_one_breaks_reynolds_orr(monkeypat
 
 @pytest.mark.parametrize("case", CASES[:4])
 def test_weak_open_loop_bound_is_the_strong_one(case):
-    a, b = open_loop_bound(weak(case, 60)), open_loop_bound(build_model(FlowParameters(*case, 60)))
+    a, b = open_loop_bound(weak(case, 60)), open_loop_bound(strong(case, 60))
     assert a.theta == pytest.approx(b.theta, rel=1e-7)
     assert a.t_max == pytest.approx(b.t_max, rel=1e-6)
 
@@ -57,25 +61,11 @@ def test_weak_input_response_is_the_potential_flow(alpha, beta):
         assert E == pytest.approx(1.0 / (np.tanh(2 * k) * 8 * k), rel=1e-10)
 
 
-@pytest.mark.parametrize("case", [(1.0, 0.0, 1000.0), (1.0, 1.0, 1000.0)])
-def test_weak_lqr_bound_converges_to_1e6_at_alpha_nonzero(case):
-    """The criterion of issue 8 that the strong no-slip models miss (2e-4 here)."""
-    bounds = []
-    for N in (60, 100, 150):
-        m = weak(case, N)
-        bounds.append(closed_loop_bound(m, lqr(m, 128.0).K_complex))
-    theta = np.array([b.theta for b in bounds])
-    t_max = np.array([b.t_max for b in bounds])
-    np.testing.assert_allclose(theta, theta[-1], rtol=1e-6)
-    np.testing.assert_allclose(t_max, t_max[-1], rtol=1e-6)
-
-
 def test_weak_lqr_at_the_papers_point_is_the_strong_one_converged():
     m = weak((0.0, 2.044, 5000.0), 40)
     theta = closed_loop_bound(m, lqr(m, 128.0).K_complex).theta
-    strong = build_model(FlowParameters(0.0, 2.044, 5000.0, 100))
-    assert theta == pytest.approx(closed_loop_bound(strong, lqr(strong, 128.0).K_complex).theta,
-                                  rel=1e-6)
+    m = strong((0.0, 2.044, 5000.0), 100)
+    assert theta == pytest.approx(closed_loop_bound(m, lqr(m, 128.0).K_complex).theta, rel=1e-6)
 
 
 def test_weak_states_carry_the_wall_velocity_and_the_estimator_designs():

@@ -98,7 +98,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
     assert rows["eigensystem.ol"] == pytest.approx(paper, rel=1e-3)
     data, attrs = read_h5(finished / "results/models/N24.h5")
     assert attrs["N"] == 24 and attrs["beta"] == 2.044 and "git_revision" in attrs
-    assert data["A"].shape == (46, 46)
+    assert data["A"].shape == (50, 50)  # weak (config): 2N + 2 states
 
 
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):

@@ -83,8 +83,9 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=_degree, required=True,
                         help=f"Chebyshev degree, {N_MIN} <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
-    parser.add_argument("--discretisation", choices=DISCRETISATIONS, default="galerkin",
-                        help="weak: tangential no-slip imposed weakly (LQR converges spectrally)")
+    parser.add_argument("--discretisation", choices=DISCRETISATIONS, default="weak",
+                        help="weak (default): tangential no-slip imposed weakly; galerkin: every "
+                             "boundary condition in the states (LQR converges like N^-2)")
 
 
 class OneLineErrorParser(argparse.ArgumentParser):

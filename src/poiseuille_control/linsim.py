@@ -110,6 +110,25 @@ def estimator_loop_matrix(
     ])
 
 
+def separated_loop_matrix(model: PlantModel, L_complex: NDArray,
+                          K_complex: NDArray | None = None) -> NDArray:
+    """System matrix of [x; e], e = x - x_hat, for plant = design (eq. 18, separation):
+
+        dx/dt = (A - B K) x + B K e,     de/dt = (A - L C) e.
+
+    The same loop as :func:`estimator_loop_matrix`, in coordinates where the error is a state
+    rather than the difference of two large ones: the large L C then acts on e alone, so the
+    error energy and the estimate keep full relative accuracy.
+    """
+    n = model.layout.size
+    zero = np.zeros((n, n))
+    if K_complex is None:
+        plant, coupling = model.A_internal, zero
+    else:
+        plant, coupling = model.closed_loop(K_complex), model.feedback_internal(K_complex)
+    return np.block([[plant, coupling], [zero, model.estimator_error(L_complex)]])
+
+
 def simulate_estimator(
     model: PlantModel,
     L_complex: NDArray,
@@ -130,17 +149,18 @@ def simulate_estimator(
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
-    M = estimator_loop_matrix(model, L_complex, K_complex)
-    z_hat0 = np.zeros(n) if x_hat0 is None else model.from_paper @ x_hat0
-    z0 = np.concatenate([model.from_paper @ x0, z_hat0])
-    trajectory = propagate(M, z0, dt, n_steps)
+    M = separated_loop_matrix(model, L_complex, K_complex)
+    x0_int = model.from_paper @ x0
+    e0 = x0_int if x_hat0 is None else x0_int - model.from_paper @ x_hat0
+    trajectory = propagate(M, np.concatenate([x0_int, e0]), dt, n_steps)
     S = energy_factor(model, "internal")
-    x, x_hat = trajectory[:, :n], trajectory[:, n:]
+    x, error = trajectory[:, :n], trajectory[:, n:]
+    x_hat = x - error
     out = {
         "t": times,
         "E": _energy(S, x),
         "E_est": _energy(S, x_hat),
-        "E_error": _energy(S, x - x_hat),
+        "E_error": _energy(S, error),
     }
     if states:
         out["x"], out["x_hat"] = x @ model.to_paper.T, x_hat @ model.to_paper.T

@@ -8,30 +8,40 @@ equations reduce to the Orr-Sommerfeld (OS) and Squire equations (k^2 = alpha^2 
 
 with v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0, eta(+-1) = 0 (u = w = 0 on the walls).
 
-State vector (eq. 5A), complex, length 2N - 2::
+State vector (eq. 5A), complex: Chebyshev coefficients of v and eta with the boundary
+conditions built in, then the two wall velocities.  Inputs are the rates of change of the
+wall velocities, u = d/dt [v_u, v_l], so the model contains two integrators.
 
-    x = [a_v,0 .. a_v,N-4 | a_eta,0 .. a_eta,N-2 | v_u | v_l]
-
-v = sum_{n<=N} a_v,n T_n and eta = sum_{n<=N} a_eta,n T_n; the four highest velocity
-coefficients and the two highest vorticity coefficients are eliminated exactly by the boundary
-conditions, so every state vector satisfies them rigorously.  Inputs are the rates of change
-of the wall velocities, u = d/dt [v_u, v_l], so the model contains two integrators.
-
-Discretisation (issue 8).  The default, ``"galerkin"``, projects both equations onto the trial
-space in the energy inner product (test space = trial space, exact Gauss-Legendre
+Discretisation (issue 8).  All but the strong-form options project both equations onto the
+trial space in the energy inner product (test space = trial space, exact Gauss-Legendre
 quadrature).  Then x^H Q dx/dt = <x, L x>_E exactly, so the discrete energy obeys the
-Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time growth, and
-transient growth converges spectrally in N at every (alpha, beta, R).  The strong-form
-options are kept for comparison: ``"collocation"`` puts OS at the N - 3 interior
-Gauss-Lobatto points of degree N - 2 (free of spurious complex modes at alpha = 0) and
-``"paper-points"`` at cos(pi k/N), k = 2..N-2 (the paper's wording); both put Squire at the
-N - 1 interior points cos(pi k/N).  Their numerical abscissa in the energy norm grows like
-N^4, which makes bounds at alpha != 0 garbage.  ``"weak"`` is the Galerkin projection with only
-v(+-1) = v_u, v_l built into the states (x = [a_v,0..N-2 | a_eta,0..N | v_u | v_l], length
-2N + 2) and Dv(+-1) = 0, eta(+-1) = 0 imposed by symmetric Nitsche terms (see _galerkin): the
-same Reynolds-Orr bound, but the slip flow that a transpiration rate excites is in the trial
-space, so theta_LQR converges spectrally at alpha != 0, where the strong no-slip models
-converge like N^-2 (docs/weak_noslip.md).
+Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time growth at any
+(alpha, beta, R).
+
+- ``"weak"`` (the default), length 2N + 2::
+
+      x = [a_v,0 .. a_v,N-2 | a_eta,0 .. a_eta,N | v_u | v_l]
+
+  v(+1) = v_u and v(-1) = v_l eliminate a_v,N-1 and a_v,N; the tangential no-slip conditions
+  Dv(+-1) = 0 and eta(+-1) = 0 are imposed by symmetric Nitsche terms (see _galerkin).  The
+  slip potential flow v = sinh(k(y+1))/sinh(2k) that a transpiration rate excites at once is
+  then in the trial space, so the input map B is exact and theta, t_max converge spectrally
+  in N with control as well (theta_LQR to 1e-7 by N = 60 at alpha != 0).  A state may slip
+  at the wall by as much as the discretisation error; the slip decays on the viscous scale.
+- ``"galerkin"``, length 2N - 2::
+
+      x = [a_v,0 .. a_v,N-4 | a_eta,0 .. a_eta,N-2 | v_u | v_l]
+
+  every boundary condition eliminates a coefficient (the four highest of v, the two highest
+  of eta), so every state satisfies no-slip rigorously.  The open-loop bounds converge
+  spectrally, but no no-slip state holds the slip flow above: its best approximation carries
+  an excess energy ~N^-2, and theta_LQR at alpha != 0 converges only like N^-2
+  (docs/weak_noslip.md).
+- ``"collocation"`` puts OS at the N - 3 interior Gauss-Lobatto points of degree N - 2 (free of
+  spurious complex modes at alpha = 0) and ``"paper-points"`` at cos(pi k/N), k = 2..N-2 (the
+  paper's wording); both put Squire at the N - 1 interior points cos(pi k/N), with the
+  galerkin states.  Their numerical abscissa in the energy norm grows like N^4, which makes
+  bounds at alpha != 0 garbage; they are kept for comparison with the paper.
 
 Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise component,
 default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.  They are shear
@@ -53,9 +63,9 @@ from numpy.typing import NDArray
 from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
 
 OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
-DISCRETISATIONS = ("galerkin", "collocation", "paper-points", "weak")
+DISCRETISATIONS = ("weak", "galerkin", "collocation", "paper-points")  # the first is the default
 # the discretisations whose states carry every boundary condition of eq. 5A
-STRONG_NO_SLIP = DISCRETISATIONS[:3]
+STRONG_NO_SLIP = DISCRETISATIONS[1:]
 
 
 @dataclass(frozen=True)
@@ -208,6 +218,43 @@ def internal_vorticity_map(N: int, weak: bool = False) -> NDArray[np.float64]:
     return G
 
 
+def collocation_points(N: int, weak: bool = False) -> dict[str, NDArray[np.float64]]:
+    """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N).
+
+    The points whose values the built-in boundary conditions fix (the next-to-wall
+    velocities, the wall vorticities) are left out; with ``weak`` none are.
+    """
+    y = gauss_lobatto_points(N)
+    if weak:
+        return {"v": y.copy(), "eta": y.copy()}
+    return {"v": np.concatenate([y[:1], y[2 : N - 1], y[N:]]), "eta": y[1:N]}
+
+
+def collocation_transform(N: int, weak: bool = False) -> NDArray[np.float64]:
+    """T_cp of eq. 14A: paper state x -> [v at the X_cp points | eta at the X_cp points]."""
+    points = collocation_points(N, weak)
+    v_rows = derivative_values(points["v"], N, 0)[0] @ velocity_coefficient_map(N, weak)
+    eta_rows = derivative_values(points["eta"], N, 0)[0] @ vorticity_coefficient_map(N, weak)
+    return np.vstack([v_rows, eta_rows])
+
+
+def no_slip_embedding(N: int, weak: bool = False) -> NDArray[np.float64]:
+    """E with x = E x_strong: the paper state of a no-slip field given by its strong state.
+
+    Exact: a field of degree N with v(+-1) = v_u, v_l, Dv(+-1) = 0 and eta(+-1) = 0 is a
+    trial field of every layout; for the strong layouts E is the identity.
+    """
+    strong = StateLayout(N)
+    if not weak:
+        return np.eye(strong.size)
+    layout = StateLayout(N, weak=True)
+    E = np.zeros((layout.size, strong.size))
+    E[layout.velocity] = velocity_coefficient_map(N)[: layout.n_velocity]
+    E[layout.vorticity] = vorticity_coefficient_map(N)
+    E[layout.wall, strong.wall] = np.eye(2)
+    return E
+
+
 @dataclass(frozen=True)
 class PlantModel:
     """Complex state-space model dx/dt = A x + B u, y = C x (eq. 5) in the paper's states.
@@ -229,7 +276,7 @@ class PlantModel:
     squire_points: NDArray[np.float64]
     outputs: str
     shear_stress: bool = False
-    discretisation: str = "galerkin"
+    discretisation: str = DISCRETISATIONS[0]
 
     @property
     def weak(self) -> bool:
@@ -311,28 +358,31 @@ class PlantModel:
 
     @cached_property
     def collocation_points(self) -> dict[str, NDArray[np.float64]]:
-        """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N).
-
-        The points whose values the built-in boundary conditions fix (the next-to-wall
-        velocities, the wall vorticities) are left out; with ``weak`` none are.
-        """
-        N = self.params.N
-        y = gauss_lobatto_points(N)
-        if self.weak:
-            return {"v": y.copy(), "eta": y.copy()}
-        return {"v": np.concatenate([y[:1], y[2 : N - 1], y[N:]]), "eta": y[1:N]}
+        """The y locations of the entries of X_cp (eq. 14A) of this model's states."""
+        return collocation_points(self.params.N, self.weak)
 
     @cached_property
     def collocation_transform(self) -> NDArray[np.float64]:
-        """T_cp of eq. 14A: x -> [v(y_0), v(y_2..y_N-2), v(y_N), eta(y_1..y_N-1)].
+        """T_cp of eq. 14A: x -> X_cp, real-valued (the bases are real) and invertible."""
+        return collocation_transform(self.params.N, self.weak)
 
-        Real-valued (the bases are real) and invertible; excludes the next-to-wall velocities
-        and the wall vorticities.
+    @cached_property
+    def noise_points(self) -> dict[str, NDArray[np.float64]]:
+        """The points of the no-slip fields' X_cp (eq. 14A), on which W (eq. 16) is defined."""
+        return collocation_points(self.params.N)
+
+    @cached_property
+    def noise_fields(self) -> NDArray[np.float64]:
+        """Internal states of unit entries of the no-slip X_cp: the process-noise directions.
+
+        For the models whose states carry every boundary condition this is T_cp^-1 (in the
+        internal basis).  The weak model receives the very same noise fields: every no-slip
+        field of degree N is one of its trial fields (``no_slip_embedding``), so its
+        estimator is the paper's design discretised differently, not a different design.
         """
-        N, points = self.params.N, self.collocation_points
-        v_rows = derivative_values(points["v"], N, 0)[0] @ self.velocity_map
-        eta_rows = derivative_values(points["eta"], N, 0)[0] @ self.vorticity_map
-        return np.vstack([v_rows, eta_rows])
+        N = self.params.N
+        strong_fields = np.linalg.solve(collocation_transform(N), np.eye(StateLayout(N).size))
+        return self.from_paper @ no_slip_embedding(N, self.weak) @ strong_fields
 
 
 @dataclass(frozen=True)
@@ -346,6 +396,7 @@ class WeakForms:
     sq_rhs: NDArray
     os_points: NDArray[np.float64]
     sq_points: NDArray[np.float64]
+    penalties: tuple[float, float] = (0.0, 0.0)  # Nitsche g_v, g_eta (weak only)
 
 
 NITSCHE_FACTOR = 2.0  # penalty / the least penalty for which the viscous forms dissipate
@@ -437,6 +488,7 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
                                                 Vw[1][:, v_test])
         g_eta = NITSCHE_FACTOR * _nitsche_penalty(viscous_sq[:, eta_test], cross_sq[:, eta_test],
                                                   Hw[0][:, eta_test])
+        penalties = (g_v, g_eta)
         viscous_os = viscous_os + cross_os + g_v * Vw[1][:, v_test].T @ Vw[1]
         viscous_sq = viscous_sq + cross_sq + g_eta * Hw[0][:, eta_test].T @ Hw[0]
     os_rhs = (
@@ -450,7 +502,8 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
         - viscous_sq / R
         - 1j * beta * integral(chi[0], V[0], dU)
     )
-    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes)
+    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes,
+                     penalties if weak else (0.0, 0.0))
 
 
 def _collocation(params: FlowParameters, G_v: NDArray, G_eta: NDArray, os_points: NDArray
@@ -492,7 +545,10 @@ def _assemble(
     """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x.
 
     The wall velocities are states whose rates are the inputs, so the wall columns of the OS
-    mass matrix move to the input side: M_v a' + M_wall u = L x.
+    mass matrix move to the input side: M_v a' + M_wall u = L x.  With ``weak`` the wall shear
+    is the flux of the Nitsche forms, D^2 v - n g_v Dv and D eta - n g_eta eta (n = +-1 the
+    outward normal): consistent with the penalty, and about 100 times more accurate at a given
+    N than the pointwise derivatives, which carry the weakly imposed Dv, eta != 0.
     """
     N, alpha, beta, k2 = params.N, params.alpha, params.beta, params.k2
     forms = _weak_forms(params, discretisation, G_v, G_eta)
@@ -508,6 +564,11 @@ def _assemble(
 
     wall = wall_derivative_values(N, 2)
     d2v_wall, deta_wall = wall[2] @ G_v, wall[1] @ G_eta
+    if layout.weak:  # the fluxes of the Nitsche forms (_galerkin), consistent with the penalty
+        outward = np.array([1.0, -1.0])[:, None]
+        g_v, g_eta = forms.penalties
+        d2v_wall = d2v_wall - outward * g_v * (wall[1] @ G_v)
+        deta_wall = deta_wall - outward * g_eta * (wall[0] @ G_eta)
     shear = {
         "streamwise": 1j * (alpha * d2v_wall - beta * deta_wall) / k2,
         "spanwise": 1j * (beta * d2v_wall + alpha * deta_wall) / k2,
@@ -519,7 +580,7 @@ def build_model(
     params: FlowParameters,
     outputs: str = "streamwise",
     shear_stress: bool = False,
-    discretisation: str = "galerkin",
+    discretisation: str = DISCRETISATIONS[0],
 ) -> PlantModel:
     """Assemble the complex plant model of eq. 5 for any alpha, beta, R and N >= 8.
 

@@ -65,7 +65,7 @@ def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
 
 def model_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
                 outputs: str = "streamwise", shear_stress: bool = False,
-                discretisation: str = "galerkin") -> None:
+                discretisation: str = "weak") -> None:
     """Model build (section 3): A, B, C, Q, T_cp of one discretisation."""
     params = FlowParameters(alpha, beta, reynolds, int(N))
     save_model(output, build_model(params, outputs, shear_stress=bool(shear_stress),

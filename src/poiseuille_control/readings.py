@@ -16,7 +16,7 @@ import numpy as np
 
 from .bounds import closed_loop_bound, open_loop_bound
 from .linsim import peak, simulate_estimator
-from .model import STRONG_NO_SLIP, FlowParameters, build_model
+from .model import DISCRETISATIONS, FlowParameters, build_model
 from .synthesis import lqe, lqr
 
 # name -> (outputs, shear_stress, what it is)
@@ -53,7 +53,7 @@ def estimator_entries(params: FlowParameters, discretisation: str, measurement: 
 
 def reading_rows(published: Mapping[str, float], params: FlowParameters, r: float, s: float,
                  process_noise: str, dt: float, t_end: float, adopted: Mapping[str, str],
-                 discretisations: Sequence[str] = STRONG_NO_SLIP,
+                 discretisations: Sequence[str] = DISCRETISATIONS,
                  measurements: Sequence[str] = tuple(MEASUREMENTS)) -> list[dict]:
     """One row per (discretisation, measurement, theta_Est definition, quantity)."""
     rows = []

@@ -216,7 +216,8 @@ LQE_BASES = ("collocation", "paper")
 def process_noise(
     model: PlantModel, kind: str = "tuned", wall_variance: float = WALL_VELOCITY_VARIANCE
 ) -> NDArray[np.float64]:
-    """W of section 4.2 in the collocation coordinates X_cp of eq. 14A.
+    """W of section 4.2 in the collocation coordinates X_cp of eq. 14A of the no-slip fields
+    (``model.noise_points``; the weak model receives the same noise, ``model.noise_fields``).
 
     With g_k = 1 - y_k^2 at the X_cp points (zero at the walls, so eq. 16 alone leaves the
     wall velocities without noise):
@@ -234,14 +235,14 @@ def process_noise(
         raise ValueError(f"process noise must be one of {PROCESS_NOISE_CHOICES}, got {kind!r}")
     if not (np.isfinite(wall_variance) and wall_variance >= 0):
         raise ValueError(f"wall velocity variance must be finite and >= 0, got {wall_variance!r}")
-    points = model.collocation_points
+    points = model.noise_points
     g_v, g_eta = 1.0 - points["v"] ** 2, 1.0 - points["eta"] ** 2
-    n_v = len(g_v)
+    n_v, size = len(g_v), len(g_v) + len(g_eta)
     walls = [0, n_v - 1]  # X_cp starts v(y_0 = 1) and ends its velocities with v(y_N = -1)
     if kind == "uniform":
-        return np.eye(model.layout.size)
+        return np.eye(size)
     if kind == "uniform-walls":
-        W = np.eye(model.layout.size)
+        W = np.eye(size)
         W[walls, walls] = wall_variance
         return W
     if kind == "tuned":
@@ -254,6 +255,12 @@ def process_noise(
         W = sla.block_diag(np.outer(g_v, g_v), np.outer(g_eta, g_eta))
     W[walls, walls] += wall_variance
     return W
+
+
+def _interior_entries(points: dict[str, NDArray]) -> NDArray[np.intp]:
+    """Indices of X_cp without its wall velocities v(+1) (first) and v(-1) (last velocity)."""
+    n_v, n_eta = len(points["v"]), len(points["eta"])
+    return np.r_[1 : n_v - 1, n_v : n_v + n_eta]
 
 
 @dataclass(frozen=True)
@@ -287,6 +294,9 @@ def lqe(
       carried there as T_cp^-1 W T_cp^-T.  The gain is the same in exact arithmetic; only the
       conditioning (the residual) differs.
     - ``wall_variance``: the wall-velocity variance of :func:`process_noise`.
+
+    W lives on the no-slip fields' X_cp; the weak model (issue 8) receives the same noise
+    fields through ``model.noise_fields`` and is designed in its own X_cp coordinates.
     """
     _positive_weight("measurement noise weight s", s)
     if plant not in LQE_PLANTS:
@@ -294,20 +304,20 @@ def lqe(
     if basis not in LQE_BASES:
         raise ValueError(f"LQE basis must be one of {LQE_BASES}, got {basis!r}")
     layout = model.layout
-    n_v = len(model.collocation_points["v"])
+    states, keep, noise_keep = slice(0, layout.size), slice(None), slice(None)
     if plant == "velocity":  # X_cp without v(+1) = v_u and v(-1) = v_l
-        states, keep = layout.interior, np.r_[1 : n_v - 1, n_v : layout.size]
-    else:
-        states, keep = slice(0, layout.size), np.arange(layout.size)
+        states = layout.interior
+        keep = _interior_entries(model.collocation_points)
+        noise_keep = _interior_entries(model.noise_points)
     # X_cp = T x_internal (restricted to the estimated states) and design coordinates D x_internal
-    T = (model.collocation_transform @ model.to_paper)[keep, states]
+    T = (model.collocation_transform @ model.to_paper)[keep][:, states]
     D = T if basis == "collocation" else model.to_paper[states, states]
     D_inv = np.linalg.solve(D, np.eye(len(D)))
     A_d = D @ model.A_internal[states, states] @ D_inv
     C_d = model.C_internal[:, states] @ D_inv
-    W = process_noise(model, process_noise_kind, wall_variance)[np.ix_(keep, keep)]
-    if basis != "collocation":
-        M = D @ np.linalg.solve(T, np.eye(len(T)))  # X_cp -> design coordinates
+    W = process_noise(model, process_noise_kind, wall_variance)[noise_keep][:, noise_keep]
+    if model.weak or basis != "collocation":  # for the strong models D noise_fields = I
+        M = D @ model.noise_fields[states][:, noise_keep]  # noise X_cp -> design coordinates
         W = M @ W @ M.T
         W = 0.5 * (W + W.T)
     V = s * np.eye(C_d.shape[0], dtype=complex)
