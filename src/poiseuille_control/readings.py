@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from functools import cache
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .bounds import closed_loop_bound, open_loop_bound
 from .linsim import peak, simulate_estimator
@@ -32,18 +34,27 @@ THETA_EST_DEFINITIONS = {
 }
 
 
+@cache
+def _regulated(params: FlowParameters, discretisation: str, r: float, lqg_start: str
+               ) -> tuple[NDArray, NDArray, NDArray]:
+    """(K, open-loop X_worst, LQG start): the same for every measurement (C does not enter)."""
+    model = build_model(params, discretisation=discretisation)
+    K = lqr(model, r).K_complex
+    x_ol = open_loop_bound(model).x_worst
+    x_lqg = closed_loop_bound(model, K).x_worst if lqg_start == "lqr" else x_ol
+    return K, x_ol, x_lqg
+
+
 def estimator_entries(params: FlowParameters, discretisation: str, measurement: str, r: float,
                       s: float, process_noise: str, dt: float, t_end: float,
                       lqg_start: str = "lqr") -> dict[str, float]:
     """OL-LQE and LQG peaks by linear simulation from zero estimates for one reading."""
     outputs, shear_stress, _ = MEASUREMENTS[measurement]
     model = build_model(params, outputs, shear_stress=shear_stress, discretisation=discretisation)
-    regulator = lqr(model, r)
+    K, x_ol, x_lqg = _regulated(params, discretisation, r, lqg_start)
     estimator = lqe(model, s, process_noise)
-    x_ol = open_loop_bound(model).x_worst
-    x_lqg = closed_loop_bound(model, regulator.K_complex).x_worst if lqg_start == "lqr" else x_ol
     ol = simulate_estimator(model, estimator.L_complex, x_ol, dt, t_end)
-    lqg = simulate_estimator(model, estimator.L_complex, x_lqg, dt, t_end, regulator.K_complex)
+    lqg = simulate_estimator(model, estimator.L_complex, x_lqg, dt, t_end, K)
     values = {"lqg_theta": peak(lqg["t"], lqg["E"])[0]}
     for definition in THETA_EST_DEFINITIONS:
         values[f"ol_lqe_theta_est[{definition}]"] = peak(ol["t"], ol[definition])[0]
