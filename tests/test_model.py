@@ -164,10 +164,27 @@ def test_weak_outputs_are_the_wall_shear_of_no_slip_fields_and_the_nitsche_flux_
     x = random_state(strong)
     np.testing.assert_allclose(weak.C @ no_slip_embedding(20, True) @ x, strong.C @ x,
                                rtol=1e-10)
-    slip = random_state(weak)
-    walls = weak.profiles(slip, np.array([1.0, -1.0]), max_order=2)
-    plain = 1j * (0.5 * walls["d2v"] - 2.0 * 0.0) / 4.25
-    assert np.abs(weak.C[:2] @ slip - plain).max() > 1e-3 * np.abs(plain).max()
+    # on slipping states the difference is the penalty term alone, -n g Dv or -n g eta, with
+    # one positive g per form whatever the state (n = +-1 the outward normal)
+    walls, k2, n_v = np.array([1.0, -1.0]), 4.25, weak.layout.n_velocity
+    penalties = []
+    for block in (weak.layout.velocity, weak.layout.vorticity):
+        ratios = []
+        for _ in range(2):
+            slip = np.zeros(weak.layout.size, complex)
+            slip[block] = random_state(weak)[block]
+            v_c, eta_c = weak.velocity_map @ slip, weak.vorticity_map @ slip
+            d2v, deta = (C.chebval(walls, C.chebder(c, p)) for c, p in ((v_c, 2), (eta_c, 1)))
+            plain = 1j * (0.5 * d2v - 2.0 * deta) / k2
+            if block.start < n_v:  # velocity: the term multiplies alpha Dv
+                unit = 1j * 0.5 * -walls * C.chebval(walls, C.chebder(v_c, 1)) / k2
+            else:  # vorticity: it multiplies -beta eta
+                unit = 1j * -2.0 * -walls * C.chebval(walls, eta_c) / k2
+            ratios.append((weak.C[:2] @ slip - plain) / unit)
+        np.testing.assert_allclose(ratios[0], ratios[1], rtol=1e-8)
+        np.testing.assert_allclose(ratios[0], ratios[0][0].real, rtol=1e-8)
+        penalties.append(ratios[0][0].real)
+    assert min(penalties) > 20 ** 2 / 4  # ~N^2
 
 
 @pytest.mark.parametrize("discretisation", ["weak", "galerkin"])

@@ -83,7 +83,7 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=_degree, required=True,
                         help=f"Chebyshev degree, {N_MIN} <= N <= {N_MAX}")
     parser.add_argument("--json", action="store_true", help="print JSON")
-    parser.add_argument("--discretisation", choices=DISCRETISATIONS, default="weak",
+    parser.add_argument("--discretisation", choices=DISCRETISATIONS, default=DISCRETISATIONS[0],
                         help="weak (default): tangential no-slip imposed weakly; galerkin: every "
                              "boundary condition in the states (LQR converges like N^-2)")
 

@@ -475,6 +475,7 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
     viscous_os = integral(psi[2] - k2 * psi[0], laplacian)
     eta_mass = integral(chi[0], H[0])
     viscous_sq = integral(chi[1], H[1]) + k2 * eta_mass
+    penalties = (0.0, 0.0)
     if weak:
         wall = wall_derivative_values(N, 2)
         sign = np.array([1.0, -1.0])[:, None]  # [f] = f(1) - f(-1)
@@ -502,8 +503,7 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
         - viscous_sq / R
         - 1j * beta * integral(chi[0], V[0], dU)
     )
-    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes,
-                     penalties if weak else (0.0, 0.0))
+    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes, penalties)
 
 
 def _collocation(params: FlowParameters, G_v: NDArray, G_eta: NDArray, os_points: NDArray

@@ -28,7 +28,7 @@ from .linsim import (
     simulate_state_feedback,
     transpired_summary,
 )
-from .model import FlowParameters, build_model
+from .model import DISCRETISATIONS, FlowParameters, build_model
 from .modes import modal_analysis
 from .readings import reading_rows, readings_markdown
 from .synthesis import lqe, lqr
@@ -65,7 +65,7 @@ def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
 
 def model_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
                 outputs: str = "streamwise", shear_stress: bool = False,
-                discretisation: str = "weak") -> None:
+                discretisation: str = DISCRETISATIONS[0]) -> None:
     """Model build (section 3): A, B, C, Q, T_cp of one discretisation."""
     params = FlowParameters(alpha, beta, reynolds, int(N))
     save_model(output, build_model(params, outputs, shear_stress=bool(shear_stress),
