@@ -68,7 +68,9 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
 
 studies:                     # beyond the paper: `make studies` (not part of `make paper`)
   tolerance: 1.0e-4          # N = smallest candidate whose theta agrees with the next one's
-                             # (maps and robustness may set their own `tolerance`)
+                             # (maps and robustness may set their own `tolerance`, the scaling
+                             # an `lqr_tolerance`); with the weak model (issue 8) theta_LQR
+                             # converges as fast as theta_OL, so 1e-4 holds for both
   N_candidates: [24, 32, 40, 48, 64, 80, 100, 128]
   maps:                      # growth map (theta_OL) and control map (theta_LQR), one grid
     reynolds: 5000.0
@@ -81,12 +83,7 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
     alpha: {start: 0.0, stop: 2.0, num: 17}   # 0.125 apart: the LQR optimum sits at alpha ~ 0.15-0.3
     beta: {start: 0.0, stop: 4.0, num: 9}
     r: 128.0
-    # Closed-loop theta converges only like ~1/N at low R (LQR optimum at R = 500: 143.42 at
-    # N = 48, 143.52 at 64, 143.57 at 80): 1e-4 is out of reach of N <= 128 there, so the
-    # LQR optimum is checked to this instead (recorded in each artefact).
-    lqr_tolerance: 1.0e-3
   robustness:                # the paper's LQR and LQG (case, lqr.r, lqe.*) at other R
-    tolerance: 1.0e-3        # theta_LQR at R = 1000 converges ~1/N too (72.86 at N = 48, 72.91 at 64)
     design_reynolds: 5000.0
     reynolds: {start: 1000.0, stop: 10000.0, num: 19}
     sensors: plant           # plant: the plant's own wall shear stress; design: design's C

@@ -63,7 +63,7 @@ cfd:
     to_t_end: [lqg_m10000]
 
 studies:
-  tolerance: 1.0e-2            # coarse: the LQR theta converges slowly in N at R = 2000
+  tolerance: 1.0e-2            # coarse, like everything here
   N_candidates: [16, 20, 24, 32]
   maps:
     reynolds: 2000.0

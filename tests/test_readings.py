@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from poiseuille_control.model import FlowParameters
+from poiseuille_control.model import DISCRETISATIONS, FlowParameters
 from poiseuille_control.readings import reading_rows, readings_markdown
 from poiseuille_control.tables import to_csv
 
@@ -12,12 +12,12 @@ PUBLISHED = {"ol_lqe_theta_est": 4235.73, "lqg_theta": 937.0, "lqg_lqe_theta_est
 def test_every_reading_is_a_row_and_one_is_the_default():
     rows = reading_rows(PUBLISHED, FlowParameters(0.0, 2.044, 5000.0, 20), 128.0, 2**-6,
                         "tuned-outer", 5.0, 1000.0,
-                        {"discretisation": "galerkin", "measurement": "both-stresses",
+                        {"discretisation": "weak", "measurement": "both-stresses",
                          "theta_est": "E_est"})
-    assert len(rows) == 3 * 2 * 5
+    assert len(rows) == len(DISCRETISATIONS) * 2 * 5
     defaults = [r for r in rows if r["default"]]
     assert sorted(r["quantity"] for r in defaults) == sorted(PUBLISHED)
-    assert all(r["discretisation"] == "galerkin" for r in defaults)
+    assert all(r["discretisation"] == "weak" for r in defaults)
     # zero initial estimates: E_error(0) = E(0) = 1, E_est(0) = 0, so the two theta_Est differ
     errors = [r["reproduced"] for r in rows if r["theta_est"] == "E_error"]
     assert min(errors) >= 1.0 - 1e-9
