@@ -80,9 +80,9 @@ def test_lqr_bound_converges_in_N(case):
 
 def test_lqr_bound_for_a_two_dimensional_wave_converges_algebraically():
     """With every BC in the states (galerkin), at alpha != 0 the closed-loop bound converges
-    only like N^-2 (README, issue 8): the
-    impulsive response to a wall-velocity rate is irrotational and slips at the wall, which
-    no-slip (clamped) trial functions resolve only algebraically."""
+    only like N^-2 (README, issue 8): the impulsive response to a wall-velocity rate is
+    irrotational and slips at the wall, which no-slip (clamped) trial functions resolve only
+    algebraically."""
     Ns = (40, 60, 90)
     theta = []
     for N in Ns:

@@ -76,3 +76,16 @@ def test_weak_states_carry_the_wall_velocity_and_the_estimator_designs():
     np.testing.assert_allclose(p["v"], x[m.layout.wall], atol=1e-12)  # v(+-1) built in
     est = lqe(m, 2.0**-6, "tuned-outer")
     assert est.riccati.residual < LQE_RESIDUAL_MAX and est.poles.real.max() < 0
+
+
+def test_off_design_lqr_bound_converges_at_low_reynolds_number():
+    """The paper's gain (R = 5000) on the plant at R = 1000, where the wall layers are thick:
+    weak converges to 1e-6 by N = 24; with every BC in the states it is still 1e-3 away at
+    N = 48 (the robustness study's former ~1/N convergence)."""
+    theta = {}
+    for build in (weak, strong):
+        for N in (24, 48):
+            K = lqr(build((0.0, 2.044, 5000.0), N), 128.0).K_complex
+            theta[build.__name__, N] = closed_loop_bound(build((0.0, 2.044, 1000.0), N), K).theta
+    assert theta["weak", 24] == pytest.approx(theta["weak", 48], rel=1e-6)
+    assert abs(theta["strong", 48] / theta["weak", 48] - 1) > 1e-3
