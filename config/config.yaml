@@ -84,6 +84,8 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
     beta: {start: 0.0, stop: 4.0, num: 9}
     r: 128.0
   robustness:                # the paper's LQR and LQG (case, lqr.r, lqe.*) at other R
+    tolerance: 1.0e-3        # theta_LQG converges ~1/N (the estimator's noise is defined per
+                             # collocation point): changes 4.9e-3 ... 1.4e-4 from N = 24 to 128
     design_reynolds: 5000.0
     reynolds: {start: 1000.0, stop: 10000.0, num: 19}
     sensors: plant           # plant: the plant's own wall shear stress; design: design's C
