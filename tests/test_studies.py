@@ -293,3 +293,21 @@ def test_newton_solver_on_a_real_system_and_falling_back_when_the_check_fails():
     tried = solve_care(A, B, Q, R, ["newton", "scipy", "slycot"], accept_below=1e-30)
     assert set(tried.residuals) == {"newton", "scipy", "slycot"}
     assert tried.residual == min(tried.residuals.values())
+
+
+def test_studies_build_the_configured_discretisation(tmp_path):
+    """config `discretisation` reaches every study: the point functions, and the robustness
+    design through its artefact (galerkin's theta_LQR at low R differs from weak's by 5e-3)."""
+    weak = st.point_function("lqr", 500.0, 24, 128.0)(0.15, 2.0).theta
+    strong = st.point_function("lqr", 500.0, 24, 128.0, "galerkin")(0.15, 2.0).theta
+    m = build_model(FlowParameters(0.15, 2.0, 500.0, 24), discretisation="galerkin")
+    # (the point functions solve the Riccati equation by the polished Schur method)
+    assert strong == pytest.approx(closed_loop_bound(m, lqr(m, 128.0).K_complex).theta,
+                                   rel=1e-9)
+    assert abs(weak / strong - 1) > 1e-3
+    design = {"alpha": 0.0, "beta": 2.044, "reynolds": 5000.0, "r": 128.0, "s": 2**-6,
+              "process_noise": "tuned-outer", "outputs": "both", "shear_stress": True,
+              "discretisation": "galerkin"}
+    stages.robustness_design_stage(str(tmp_path / "design.h5"), design, 16)
+    loaded, _, params = stages.load_design(str(tmp_path / "design.h5"))
+    assert loaded.model.discretisation == params["discretisation"] == "galerkin"

@@ -199,13 +199,14 @@ def _add_optimal_parser(sub) -> None:
     optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
     optimal.add_argument("--grid", type=_integer("grid", 2), default=9,
                          help="points per axis of the starting grid (from 0 to the maximum)")
+    optimal.add_argument("--discretisation", choices=DISCRETISATIONS, default=DISCRETISATIONS[0])
     optimal.add_argument("--json", action="store_true", help="print JSON")
 
 
 def _optimal(args: argparse.Namespace) -> dict:
     from .studies import axis, optimum, point_function
 
-    point = point_function(args.system, args.reynolds, args.N, args.r)
+    point = point_function(args.system, args.reynolds, args.N, args.r, args.discretisation)
     best = optimum(point, axis(0.0, args.alpha_max, args.grid),
                    axis(0.0, args.beta_max, args.grid))
     return {"alpha": best.alpha, "beta": best.beta, "theta": best.theta, "t_max": best.t_max}

@@ -33,7 +33,7 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 from .bounds import UnstableSystemError, closed_loop_bound, open_loop_bound
 from .energy import energy_factor
 from .linsim import estimator_loop_matrix, peak, propagate
-from .model import FlowParameters, PlantModel, build_model
+from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import RiccatiAccuracyError, lqe, lqr
 
 SYSTEMS = ("ol", "lqr")
@@ -125,11 +125,13 @@ def _max_real(matrix: NDArray) -> float:
     return float(np.linalg.eigvals(matrix).real.max())
 
 
-def open_loop_point(alpha: float, beta: float, reynolds: float, N: int) -> PointResult:
+def open_loop_point(alpha: float, beta: float, reynolds: float, N: int,
+                    discretisation: str = DISCRETISATIONS[0]) -> PointResult:
     """theta_OL, t_max (section 5.1) and the least stable eigenvalue's real part."""
     if alpha == 0 and beta == 0:
         return EXCLUDED_POINT
-    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)))
+    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)),
+                        discretisation=discretisation)
     try:
         bound = open_loop_bound(model)
     except UnstableSystemError:
@@ -138,11 +140,13 @@ def open_loop_point(alpha: float, beta: float, reynolds: float, N: int) -> Point
                        float(bound.transient.eigenvalues.real.max()), OK)
 
 
-def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float) -> PointResult:
+def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float,
+              discretisation: str = DISCRETISATIONS[0]) -> PointResult:
     """theta_LQR of A - BK with K designed for this very (alpha, beta, R) (eq. 6-8)."""
     if alpha == 0 and beta == 0:
         return EXCLUDED_POINT
-    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)))
+    model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)),
+                        discretisation=discretisation)
     try:
         reg = lqr(model, float(r), fallback=True)
     except RiccatiAccuracyError:
@@ -160,15 +164,15 @@ def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float) -> P
 PointFunction = Callable[[float, float], PointResult]
 
 
-def point_function(system: str, reynolds: float, N: int, r: float | None = None
-                   ) -> PointFunction:
+def point_function(system: str, reynolds: float, N: int, r: float | None = None,
+                   discretisation: str = DISCRETISATIONS[0]) -> PointFunction:
     """(alpha, beta) -> :class:`PointResult` for the open loop ('ol') or LQR ('lqr', weight r)."""
     if system == "ol":
-        return lambda a, b: open_loop_point(a, b, reynolds, N)
+        return lambda a, b: open_loop_point(a, b, reynolds, N, discretisation)
     if system == "lqr":
         if r is None:
             raise ValueError("the LQR system needs a control weight r")
-        return lambda a, b: lqr_point(a, b, reynolds, N, r)
+        return lambda a, b: lqr_point(a, b, reynolds, N, r, discretisation)
     raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
 
 
@@ -294,10 +298,11 @@ def probe_points(alphas: Sequence[float], betas: Sequence[float],
 
 def map_resolution(system: str, reynolds: float, probes: Sequence[tuple[float, float]],
                    candidates: Sequence[int], tolerance: float, r: float | None = None,
-                   logger: logging.Logger | None = None) -> Resolution:
+                   logger: logging.Logger | None = None,
+                   discretisation: str = DISCRETISATIONS[0]) -> Resolution:
     """N for a map: theta at every probe converged to ``tolerance`` (unstable probes skipped)."""
     def evaluate(N: int) -> NDArray:
-        point = point_function(system, reynolds, N, r)
+        point = point_function(system, reynolds, N, r, discretisation)
         results = [point(a, b) for a, b in probes]
         return np.array([p.theta if p.status == OK else math.nan for p in results])
 
@@ -445,7 +450,8 @@ class ScalingPoint:
 def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
                       betas: Sequence[float], candidates: Sequence[int], tolerance: float,
                       r: float | None = None, logger: logging.Logger | None = None,
-                      final_grid: bool = False) -> ScalingPoint:
+                      final_grid: bool = False, discretisation: str = DISCRETISATIONS[0]
+                      ) -> ScalingPoint:
     """:func:`optimum` at the smallest candidate N whose optimal theta changes by at most
     ``tolerance`` at the next candidate.  The grid is evaluated at the first N only; each
     larger N refines again from the previous optimum.  Unstable grid points are allowed
@@ -458,7 +464,7 @@ def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
     values, changes = [], []
     opt: Optimum | None = None
     for i, N in enumerate(candidates[:-1]):
-        point = point_function(system, reynolds, N, r)
+        point = point_function(system, reynolds, N, r, discretisation)
         if opt is None:  # the grid's peaks at the first N, then the optimum found
             grid = compute_map(point, alphas, betas, logger)
             found = refine_from_grid(point, grid)
@@ -469,7 +475,7 @@ def converged_optimum(system: str, reynolds: float, alphas: Sequence[float],
             calls = opt.evaluations + found.evaluations
         a, b, best = found.alpha, found.beta, found.point
         opt = Optimum(a, b, best.theta, best.t_max, grid, calls, found.success, found.message)
-        check = point_function(system, reynolds, candidates[i + 1], r)(a, b)
+        check = point_function(system, reynolds, candidates[i + 1], r, discretisation)(a, b)
         values.append([best.theta, check.theta])
         changes.append(relative_change([best.theta], [check.theta]))
         logger.info("%s optimum at R = %g: N = %d theta = %.8g at (%.6g, %.6g); N = %d: %.8g "

@@ -18,7 +18,7 @@ import numpy as np
 from .artefacts import read_h5, write_h5
 from .atomic import write_text
 from .bounds import closed_loop_bound
-from .model import FlowParameters, build_model
+from .model import DISCRETISATIONS, FlowParameters, build_model
 from .studies import (
     EXCLUDED,
     FAILED,
@@ -71,13 +71,15 @@ def _csv(path: str, header: Sequence[str], rows: Sequence[Sequence]) -> None:
 
 def map_resolution_stage(output: str, system: str, reynolds: float,
                          probes: Sequence[Sequence[float]], candidates: Sequence[int],
-                         tolerance: float, r: float | None = None) -> None:
+                         tolerance: float, r: float | None = None,
+                         discretisation: str = DISCRETISATIONS[0]) -> None:
     """N for a map from theta at the probe points (the checkpoint the chunks are keyed by)."""
     probes = [(float(a), float(b)) for a, b in probes]
-    res = map_resolution(system, float(reynolds), probes, candidates, float(tolerance), r, log)
+    res = map_resolution(system, float(reynolds), probes, candidates, float(tolerance), r, log,
+                         discretisation)
     write_h5(output, _resolution_datasets(res, "") | {"probes": np.array(probes)},
              {"study": f"{system}-map-resolution", "system": system,
-              "reynolds": float(reynolds), "r": r})
+              "reynolds": float(reynolds), "r": r, "discretisation": discretisation})
 
 
 def resolution_N(path: str) -> int:
@@ -86,15 +88,17 @@ def resolution_N(path: str) -> int:
 
 
 def map_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
-                    beta: str, r: float | None = None) -> None:
+                    beta: str, r: float | None = None,
+                    discretisation: str = DISCRETISATIONS[0]) -> None:
     """One row of a map: every beta of the axis label ``beta`` at one alpha."""
     betas = parse_axis_label(beta)
-    point = point_function(system, float(reynolds), int(N), r)
+    point = point_function(system, float(reynolds), int(N), r, discretisation)
     progress = Progress(len(betas), f"{system} map row alpha = {float(alpha):g}", log)
     row = map_row(point, float(alpha), betas, progress)
     write_h5(output, row, {"study": f"{system}-map-row", "system": system,
                            "reynolds": float(reynolds), "N": int(N), "r": r,
-                           "alpha": float(alpha), "beta_axis": beta})
+                           "alpha": float(alpha), "beta_axis": beta,
+                           "discretisation": discretisation})
 
 
 def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[float]) -> dict:
@@ -114,7 +118,8 @@ def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[f
 def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynolds: float,
                     alphas: Sequence[float], betas: Sequence[float], chunks: Sequence[str],
                     paper_point: Sequence[float], r: float | None = None,
-                    open_loop: str | None = None) -> None:
+                    open_loop: str | None = None,
+                    discretisation: str = DISCRETISATIONS[0]) -> None:
     """Growth map (system 'ol') or control map ('lqr'; with ``open_loop``, theta_LQR/theta_OL).
 
     The artefact holds the maps [alpha, beta], the status of each point (ok, unstable with
@@ -131,7 +136,8 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
     datasets |= {"grid_maximum/alpha": a_max, "grid_maximum/beta": b_max,
                  "grid_maximum/theta": theta_max, "grid_maximum/t_max": t_max}
     if not np.any(data["status"] == UNSTABLE):
-        best = refine_from_grid(point_function(system, float(reynolds), N, r), data)
+        best = refine_from_grid(point_function(system, float(reynolds), N, r, discretisation),
+                                data)
         datasets |= {"optimum/alpha": best.alpha, "optimum/beta": best.beta,
                      "optimum/theta": best.point.theta, "optimum/t_max": best.point.t_max,
                      "optimum/evaluations": best.evaluations,
@@ -151,7 +157,7 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
         columns += ["theta_open_loop", "theta_ratio"]
     write_h5(output, datasets,
              {"study": "growth-map" if system == "ol" else "control-map", "system": system,
-              "reynolds": float(reynolds), "N": N, "r": r,
+              "reynolds": float(reynolds), "N": N, "r": r, "discretisation": discretisation,
               "paper_point": [float(x) for x in paper_point],
               "n_unstable": int(np.sum(data["status"] == UNSTABLE))})
     rows = []
@@ -171,13 +177,15 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
 
 def scaling_chunk_stage(output: str, system: str, reynolds: float, alpha: str, beta: str,
                         candidates: Sequence[int], tolerance: float,
-                        r: float | None = None, final_grid: bool = False) -> None:
+                        r: float | None = None, final_grid: bool = False,
+                        discretisation: str = DISCRETISATIONS[0]) -> None:
     """The optimum over (alpha, beta) at one R, N from the convergence check at the optimum;
     with ``final_grid`` (LQR above Rc) the stabilisation of every grid pair is checked at
     that N."""
     alphas, betas = parse_axis_label(alpha), parse_axis_label(beta)
     sp = converged_optimum(system, float(reynolds), alphas, betas, candidates,
-                           float(tolerance), r, log, final_grid=bool(final_grid))
+                           float(tolerance), r, log, final_grid=bool(final_grid),
+                           discretisation=discretisation)
     opt, status = sp.optimum, sp.optimum.grid["status"]
     datasets = {"alpha": opt.alpha, "beta": opt.beta, "theta": opt.theta, "t_max": opt.t_max,
                 "evaluations": opt.evaluations, "N": sp.N,
@@ -188,6 +196,7 @@ def scaling_chunk_stage(output: str, system: str, reynolds: float, alpha: str, b
     datasets |= _resolution_datasets(sp.resolution)
     write_h5(output, datasets, {"study": "scaling-point", "system": system,
                                 "reynolds": float(reynolds), "N": sp.N, "r": r,
+                                "discretisation": discretisation,
                                 "optimiser_converged": opt.converged,
                                 "tolerance": float(tolerance),
                                 "optimiser_message": opt.message})
@@ -251,9 +260,10 @@ def scaling_merge_stage(output: str, csv: str, r: float, fit_reynolds: Sequence[
 # --- off-design robustness ------------------------------------------------------------
 
 def _design(alpha: float, beta: float, reynolds: float, N: int, r: float, s: float,
-            process_noise: str, outputs: str, shear_stress: bool) -> Design:
+            process_noise: str, outputs: str, shear_stress: bool,
+            discretisation: str = DISCRETISATIONS[0]) -> Design:
     model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)),
-                        outputs, shear_stress=bool(shear_stress))
+                        outputs, shear_stress=bool(shear_stress), discretisation=discretisation)
     return design_controllers(model, float(r), float(s), process_noise)
 
 
@@ -291,10 +301,12 @@ def load_design(path: str) -> tuple[Design, np.ndarray, dict]:
     data, attrs = read_h5(path)
     params = {k: float(attrs[k]) for k in ("alpha", "beta", "reynolds", "r", "s")}
     params |= {"process_noise": str(attrs["process_noise"]), "outputs": str(attrs["outputs"]),
-               "shear_stress": bool(attrs["shear_stress"])}
+               "shear_stress": bool(attrs["shear_stress"]),
+               "discretisation": str(attrs.get("discretisation", DISCRETISATIONS[0]))}
     model = build_model(FlowParameters(params["alpha"], params["beta"], params["reynolds"],
                                        int(attrs["N"])),
-                        params["outputs"], shear_stress=params["shear_stress"])
+                        params["outputs"], shear_stress=params["shear_stress"],
+                        discretisation=params["discretisation"])
     design = Design(model, data["K_complex"], data["L_complex"], float(data["lqr_residual"]),
                     float(data["lqe_residual"]))
     return design, data["x_worst"], params

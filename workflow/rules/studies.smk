@@ -25,6 +25,7 @@ checkpoint study_map_resolution:
         mem_mb=1000,
     params:
         stage="study_stages.map_resolution_stage",
+        discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
         reynolds=lambda w: float(w.R),
@@ -49,6 +50,7 @@ rule growth_map_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
+        discretisation=config["discretisation"],
         system="ol",
         reynolds=lambda w: float(w.R),
         N=lambda w: int(w.N),
@@ -72,6 +74,7 @@ rule control_map_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
+        discretisation=config["discretisation"],
         system="lqr",
         r=lambda w: float(w.r),
         reynolds=lambda w: float(w.R),
@@ -93,6 +96,7 @@ rule growth_map:
         f"{RESULTS}/logs/studies/growth_map.log",
     params:
         stage="study_stages.map_merge_stage",
+        discretisation=config["discretisation"],
         system="ol",
         reynolds=MAPS["reynolds"],
         alphas=list(map(float, MAP_ALPHAS)),
@@ -114,6 +118,7 @@ rule control_map:
         f"{RESULTS}/logs/studies/control_map.log",
     params:
         stage="study_stages.map_merge_stage",
+        discretisation=config["discretisation"],
         system="lqr",
         r=MAPS["r"],
         reynolds=MAPS["reynolds"],
@@ -138,6 +143,7 @@ rule scaling_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.scaling_chunk_stage",
+        discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
         reynolds=lambda w: float(w.R),

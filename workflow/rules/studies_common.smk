@@ -39,6 +39,7 @@ DESIGN = {
     "process_noise": config["lqe"]["process_noise"],
     "outputs": config["outputs"],
     "shear_stress": config["shear_stress"],
+    "discretisation": config["discretisation"],
 }
 
 # Wildcards of the study rules (constrained per rule, so that the workflow-wide block in
