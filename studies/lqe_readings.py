@@ -231,7 +231,7 @@ def wall_noise_at_walls(N: int, discretisation: str) -> float:
     """max |eq. 16| on the wall-velocity diagonal: zero, so adding 1e-3 = replacing by it."""
     model = plant(N, discretisation)
     W = process_noise(model, "tuned-outer", wall_variance=0.0)
-    walls = [0, len(model.collocation_points["v"]) - 1]
+    walls = [0, len(model.noise_points["v"]) - 1]
     return float(np.abs(W[walls, walls]).max())
 
 

@@ -27,6 +27,8 @@ def test_lqe_readings_study_runs_and_its_equivalent_readings_agree():
     ]
     assert [len(rows) for rows in sections] == [18, 13, 12, 3]
     assert "nan" not in result.stdout
+    # eq. 16 vanishes at the walls of the no-slip X_cp, whatever the model's layout
+    assert result.stdout.count("eq. 16 on the wall diagonal: 0e+00") == 2
 
     def values(cells):
         return [float(re.match(r"[-\d.]+", c).group()) for c in cells]
