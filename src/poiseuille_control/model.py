@@ -66,6 +66,8 @@ OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
 DISCRETISATIONS = ("weak", "galerkin", "collocation", "paper-points")  # the first is the default
 # the discretisations whose states carry every boundary condition of eq. 5A
 STRONG_NO_SLIP = DISCRETISATIONS[1:]
+# the outward normal n at the rows of wall_derivative_values, y = +1 then y = -1
+OUTWARD_NORMAL = np.array([1.0, -1.0])[:, None]
 
 
 @dataclass(frozen=True)
@@ -478,7 +480,7 @@ def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool =
     penalties = (0.0, 0.0)
     if weak:
         wall = wall_derivative_values(N, 2)
-        sign = np.array([1.0, -1.0])[:, None]  # [f] = f(1) - f(-1)
+        sign = OUTWARD_NORMAL  # [f] = f(1) - f(-1) = sum over the walls of n f
         Vw = [wall[p] @ G_v for p in range(3)]
         Hw = [wall[p] @ G_eta for p in range(2)]
         Lw = Vw[2] - k2 * Vw[0]
@@ -565,10 +567,9 @@ def _assemble(
     wall = wall_derivative_values(N, 2)
     d2v_wall, deta_wall = wall[2] @ G_v, wall[1] @ G_eta
     if layout.weak:  # the fluxes of the Nitsche forms (_galerkin), consistent with the penalty
-        outward = np.array([1.0, -1.0])[:, None]
         g_v, g_eta = forms.penalties
-        d2v_wall = d2v_wall - outward * g_v * (wall[1] @ G_v)
-        deta_wall = deta_wall - outward * g_eta * (wall[0] @ G_eta)
+        d2v_wall = d2v_wall - OUTWARD_NORMAL * g_v * (wall[1] @ G_v)
+        deta_wall = deta_wall - OUTWARD_NORMAL * g_eta * (wall[0] @ G_eta)
     shear = {
         "streamwise": 1j * (alpha * d2v_wall - beta * deta_wall) / k2,
         "spanwise": 1j * (beta * d2v_wall + alpha * deta_wall) / k2,

@@ -316,10 +316,9 @@ def lqe(
     A_d = D @ model.A_internal[states, states] @ D_inv
     C_d = model.C_internal[:, states] @ D_inv
     W = process_noise(model, process_noise_kind, wall_variance)[noise_keep][:, noise_keep]
-    if model.weak or basis != "collocation":  # for the strong models D noise_fields = I
-        M = D @ model.noise_fields[states][:, noise_keep]  # noise X_cp -> design coordinates
-        W = M @ W @ M.T
-        W = 0.5 * (W + W.T)
+    M = D @ model.noise_fields[states][:, noise_keep]  # noise X_cp -> design coordinates
+    W = M @ W @ M.T
+    W = 0.5 * (W + W.T)
     V = s * np.eye(C_d.shape[0], dtype=complex)
     solution = solve_care(A_d.conj().T, C_d.conj().T, W.astype(complex), V, solvers,
                           accept_below=LQE_RESIDUAL_MAX)
