@@ -1,0 +1,150 @@
+"""Min-growth synthesis: the LMI certificate is checked, theta <= gamma, the refinement only
+improves, and no gain beats the unavoidable initial growth rate."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+
+from poiseuille_control import min_growth as mg
+from poiseuille_control.bounds import closed_loop_bound, flow_bound
+from poiseuille_control.synthesis import lqe, lqr
+
+from .conftest import paper_model
+
+
+def random_system(seed: int, n: int = 4, m: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """A stabilisable, strongly non-normal complex system (transient growth to beat)."""
+    rng = np.random.default_rng(seed)
+    A = -np.diag(rng.uniform(0.1, 1.0, n)) + np.triu(
+        4 * rng.standard_normal((n, n)) + 4j * rng.standard_normal((n, n)), 1)
+    B = rng.standard_normal((n, m)) + 1j * rng.standard_normal((n, m))
+    return A, B
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_lmi_certificate_bounds_the_true_growth(seed):
+    A, B = random_system(seed)
+    cert = mg.growth_lmi(A, B)
+    theta, _ = mg.growth(A - B @ cert.K)
+    assert cert.residuals["lyapunov"] <= mg.LMI_RESIDUAL_MAX
+    assert np.all(cert.poles.real < 0)
+    assert cert.gamma == pytest.approx(np.linalg.cond(cert.Q), rel=1e-9)
+    assert 1.0 <= theta <= cert.gamma * (1 + mg.GAMMA_RTOL)
+
+
+def test_input_bound_holds_for_the_worst_unit_state():
+    A, B = random_system(7)
+    mu = 0.5
+    cert = mg.growth_lmi(A, B, input_bound=mu)
+    peak, _ = mg.output_peak(A - B @ cert.K, cert.K)
+    assert cert.residuals["input"] <= mg.LMI_RESIDUAL_MAX
+    assert peak <= mu * np.sqrt(cert.gamma) * (1 + 1e-6)
+    # a tighter input bound cannot certify a lower growth
+    assert cert.gamma >= mg.growth_lmi(A, B).gamma * (1 - 1e-6)
+
+
+def test_a_tampered_certificate_is_refused():
+    A, B = random_system(1)
+    cert = mg.growth_lmi(A, B)
+    with pytest.raises(mg.CertificateError, match="lyapunov"):
+        mg.check_certificate(A, B, np.zeros_like(cert.K) + 0 * cert.K, np.eye(len(A)))
+    with pytest.raises(mg.CertificateError, match="input"):
+        mg.check_certificate(A, B, cert.K, cert.Q, input_bound=1e-6)
+
+
+def test_gradient_matches_finite_differences():
+    A, B = random_system(3)
+    K = mg.growth_lmi(A, B).K
+    theta, t, grad = mg.growth_gradient(A, B, K)
+    rng = np.random.default_rng(0)
+    dK = 1e-7 * (rng.standard_normal(K.shape) + 1j * rng.standard_normal(K.shape))
+    plus = mg.growth(A - B @ (K + dK))[0]
+    minus = mg.growth(A - B @ (K - dK))[0]
+    assert (plus - minus) / 2 == pytest.approx(np.real(np.vdot(grad, dK)), rel=1e-3)
+
+
+def test_refinement_reaches_the_brute_force_optimum_of_a_two_state_system():
+    """A real 2 x 2 system with one input: the refinement gets at least as low as the best
+    gain of a grid over the real gains, from a start away from it."""
+    A = np.array([[-0.05, 3.0], [0.0, -0.2]], dtype=complex)
+    B = np.array([[0.0], [1.0]], dtype=complex)
+    grid = np.linspace(-0.5, 3.0, 15)
+    best = min(
+        (mg.growth(A - B @ np.array([[k1, k2]]))[0], k1, k2)
+        for k1 in grid for k2 in grid
+        if np.all(np.linalg.eigvals(A - B @ np.array([[k1, k2]])).real < 0)
+    )
+    start = np.array([[best[1] + 0.3, best[2] + 0.3]], dtype=complex)
+    refined = mg.refine_gain(A, B, start)
+    assert refined.theta <= refined.theta_start
+    assert refined.theta <= best[0] * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_no_gain_beats_the_unavoidable_rate(seed):
+    A, B = random_system(seed, n=5, m=2)
+    floor = mg.unavoidable_rate(A, B)
+    rng = np.random.default_rng(seed)
+    for scale in (0.0, 0.1, 1.0, 10.0, 1000.0):
+        K = scale * (rng.standard_normal((2, 5)) + 1j * rng.standard_normal((2, 5)))
+        assert 2 * mg.numerical_abscissa(A - B @ K) >= floor - 1e-9 * abs(floor)
+
+
+@cache
+def flow_case(N: int = 16):
+    model = paper_model(N, "both")
+    return model, lqr(model, 128.0), mg.EnergyCoordinates.of(model)
+
+
+def test_energy_coordinates_carry_the_energy_norm():
+    model, regulator, ec = flow_case()
+    K = ec.gain_from_paper(regulator.K_complex)
+    np.testing.assert_allclose(ec.gain_to_paper(K), regulator.K_complex, atol=1e-10)
+    theta = mg.growth(ec.A - ec.B @ K)[0]
+    assert theta == pytest.approx(closed_loop_bound(model, regulator.K_complex).theta, rel=1e-9)
+
+
+def test_flow_unavoidable_rate_exceeds_the_open_loop_abscissa_and_random_gains():
+    model, _, ec = flow_case()
+    floor = mg.unavoidable_rate(ec.A, ec.B)
+    interior = model.layout.interior
+    assert floor > 2 * mg.numerical_abscissa(ec.A[interior, interior]) * 0.99
+    rng = np.random.default_rng(1)
+    for scale in (0.1, 1.0, 100.0):
+        K = scale * (rng.standard_normal(ec.B.T.shape) + 1j * rng.standard_normal(ec.B.T.shape))
+        assert 2 * mg.numerical_abscissa(ec.A - ec.B @ K) >= floor * (1 - 1e-9)
+
+
+def test_min_growth_feedback_beats_lqr_on_the_paper_case():
+    model, regulator, _ = flow_case()
+    design = mg.min_growth_feedback(model, regulator.K_complex, order=6)
+    # the design's theta is the paper's bound of A - B K for its paper-state gain
+    assert design.theta == pytest.approx(closed_loop_bound(model, design.gain).theta, rel=1e-7)
+    assert design.theta < design.theta_lq * 0.97
+    assert design.theta_lq == pytest.approx(closed_loop_bound(model, regulator.K_complex).theta,
+                                            rel=1e-9)
+    assert design.refined[design.start] == design.theta
+    assert design.unavoidable_rate > 0
+
+
+def test_min_growth_estimator_is_the_dual_problem():
+    model, _, _ = flow_case()
+    estimator = lqe(model, 2.0**-6, "tuned-outer")
+    design = mg.min_growth_estimator(model, estimator.L_complex, order=6)
+    all_states = slice(0, model.layout.size)
+    theta_error = flow_bound(model, model.estimator_error(design.gain), all_states).theta
+    assert design.theta == pytest.approx(theta_error, rel=1e-7)
+    lqe_error = flow_bound(model, model.estimator_error(estimator.L_complex), all_states).theta
+    assert design.theta_lq == pytest.approx(lqe_error, rel=1e-7)
+    assert design.theta < design.theta_lq
+
+
+def test_bad_order_and_input_bound_are_refused():
+    model, regulator, ec = flow_case()
+    with pytest.raises(ValueError, match="order"):
+        mg.reduction_basis(ec.A - ec.B @ ec.gain_from_paper(regulator.K_complex), ec.B, 1)
+    with pytest.raises(ValueError, match="input bound"):
+        mg.growth_lmi(*random_system(0), input_bound=-1.0)
