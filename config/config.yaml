@@ -91,3 +91,13 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
     sensors: plant           # plant: the plant's own wall shear stress; design: design's C
     dt: 0.5                  # sampling of the LQG zero-estimate worst case
     t_end: 1000.0
+  min_growth:                # feedback designed for theta (docs/min_growth.md)
+    order: 10                # reduced design model; every gain is evaluated on the full model
+    N: 40                    # trade-off and convergence: theta_LQR converged to 1e-8 by N = 40
+    mu: [0.1, 0.3, 1.0, 3.0, 10.0]   # LMI input bounds of the trade-off
+    orders: [6, 10, 16]      # convergence in the reduced order (at N)
+    N_values: [30, 40, 60]   # convergence in N (at order)
+    map_N: 32                # unavoidable-rate map over the growth map's grid
+    cfd:                     # non-linear runs of the min-growth loops (production grid, dt)
+      runs: [1, 5625, 10000]
+      t_end: 2000.0

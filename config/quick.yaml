@@ -84,3 +84,13 @@ studies:
     sensors: plant
     dt: 1.0
     t_end: 600.0
+  min_growth:
+    order: 6
+    N: 16
+    mu: [1.0]
+    orders: [4, 6]
+    N_values: [12, 16]
+    map_N: 16
+    cfd:
+      runs: [10000]
+      t_end: 600.0

@@ -163,7 +163,7 @@ properties:
   studies:
     type: object
     additionalProperties: false
-    required: [tolerance, N_candidates, maps, scaling, robustness]
+    required: [tolerance, N_candidates, maps, scaling, robustness, min_growth]
     properties:
       tolerance: {$ref: "#/definitions/positive"}
       N_candidates:
@@ -208,3 +208,35 @@ properties:
           sensors: {enum: [plant, design]}
           dt: {$ref: "#/definitions/positive"}
           t_end: {$ref: "#/definitions/positive"}
+      min_growth:
+        type: object
+        additionalProperties: false
+        required: [order, N, mu, orders, N_values, map_N, cfd]
+        properties:
+          order: {type: integer, minimum: 2}
+          N: {$ref: "#/definitions/N"}
+          mu:
+            type: array
+            items: {$ref: "#/definitions/positive"}
+            minItems: 1
+            uniqueItems: true
+          orders:
+            type: array
+            items: {type: integer, minimum: 2}
+            minItems: 2
+            uniqueItems: true
+          N_values:
+            allOf:
+              - {$ref: "#/definitions/N_list"}
+              - {minItems: 2}
+          map_N: {$ref: "#/definitions/N"}
+          cfd:
+            type: object
+            additionalProperties: false
+            required: [runs, t_end]
+            properties:
+              runs:
+                allOf:
+                  - {$ref: "#/definitions/multiples"}
+                  - {minItems: 1}
+              t_end: {$ref: "#/definitions/positive"}

@@ -1,4 +1,4 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (issue 2, section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal,min-growth} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
@@ -23,6 +23,7 @@ from threadpoolctl import threadpool_limits
 
 from .bounds import closed_loop_bound, open_loop_bound
 from .convergence import refinement_study
+from .min_growth import DEFAULT_ORDER
 from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import lqr
 
@@ -110,6 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
     _add_optimal_parser(sub)
+    _add_min_growth_parser(sub)
     return parser
 
 
@@ -175,6 +177,8 @@ def _lines(args: argparse.Namespace, result: dict) -> list[str]:
         return lines
     if args.command == "optimal":
         return [_optimal_text(result)]
+    if args.command == "min-growth":
+        return _min_growth_text(result)
     return [f"{re: .12e} {im:+.12e}j" for re, im in result["eigenvalues"]]
 
 
@@ -217,12 +221,68 @@ def _optimal_text(result: dict) -> str:
             f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
 
 
+def _add_min_growth_parser(sub) -> None:
+    """``min-growth``: feedback (or, with --estimator, an estimator) designed for theta."""
+    design = sub.add_parser(
+        "min-growth", help="gain that minimises the transient energy bound theta",
+        description="Min-growth design (docs/min_growth.md): a reduced LMI gain and the LQ "
+                    "gain refined by direct minimisation of theta on the full model; the "
+                    "model measures both wall shear stresses, as the paper's config does.")
+    _flow_arguments(design)
+    design.add_argument("--input-bound", type=_positive_float("input-bound"), default=None,
+                        metavar="MU", help="LMI input bound: ||u(t)|| <= MU sqrt(gamma)")
+    design.add_argument("--order", type=_integer("order", 2), default=DEFAULT_ORDER,
+                        help=f"order of the reduced design model (default {DEFAULT_ORDER})")
+    design.add_argument("--estimator", action="store_true",
+                        help="design the estimator gain L (theta_Error of A - LC) instead")
+    design.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    design.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
+                        help="LQE measurement noise weight (tuned-outer process noise)")
+
+
+def _min_growth(args: argparse.Namespace) -> dict:
+    from .min_growth import min_growth_estimator, min_growth_feedback
+    from .synthesis import lqe
+
+    params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
+    model = build_model(params, "both", shear_stress=True, discretisation=args.discretisation)
+    if args.estimator:
+        start = lqe(model, args.s, "tuned-outer").L_complex
+        design = min_growth_estimator(model, start, args.order, args.input_bound)
+        lq, gain = "lqe", "L"
+    else:
+        start = lqr(model, args.r).K_complex
+        design = min_growth_feedback(model, start, args.order, args.input_bound)
+        lq, gain = "lqr", "K"
+    return {
+        "system": "estimator" if args.estimator else "state-feedback",
+        "theta": design.theta, "t_max": design.t_max, "peak_input": design.peak_input,
+        "start": design.start, "gamma": design.gamma, "theta_lmi": design.theta_lmi,
+        f"theta_{lq}": design.theta_lq, f"peak_input_{lq}": design.peak_input_lq,
+        "unavoidable_rate": design.unavoidable_rate, "solver_status": design.solver_status,
+        "order": design.order,
+        gain: [[[float(z.real), float(z.imag)] for z in row] for row in design.gain],
+    }
+
+
+def _min_growth_text(result: dict) -> list[str]:
+    lq = "lqe" if result["system"] == "estimator" else "lqr"
+    return [f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f} "
+            f"(from the {result['start']} gain), peak input {result['peak_input']:.4g}",
+            f"{lq.upper()}: theta = {result[f'theta_{lq}']:.6f}, "
+            f"peak input {result[f'peak_input_{lq}']:.4g}",
+            f"LMI (order {result['order']}): gamma = {result['gamma']:.6g}, true theta "
+            f"{result['theta_lmi']:.6g}, solver {result['solver_status']}",
+            f"unavoidable initial growth rate (1/E) dE/dt = {result['unavoidable_rate']:.6f}"]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         with threadpool_limits(1):
-            result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal}[args.command](args)
+            result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
+                      "min-growth": _min_growth}[args.command](args)
     # ValueError: combinations the parser cannot see, UnstableSystemError, LinAlgError;
     # RuntimeError: RiccatiAccuracyError (residual above the paper's threshold, section 6.1).
     except (ValueError, RuntimeError, ArithmeticError, MemoryError) as err:

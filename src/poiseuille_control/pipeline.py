@@ -240,13 +240,20 @@ def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
     write_h5(output, data, {"system": system, "N": model.params.N})
 
 
+# CFD systems and the loop each closes: the paper's three, and the min-growth state feedback
+# and compensator (their gains in one artefact with K_complex and L_complex).
+CFD_LOOPS = {"ol": "estimator", "lqr": "state-feedback", "lqg": "output-feedback",
+             "mingrowth": "state-feedback", "mingrowth_of": "output-feedback"}
+
+
 def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str,
               system: str, multiple: float, grid: dict, dt: float, t_end: float,
               sample_every: int, checkpoint_every: int, blowup_energy: float,
               lqr_path: str | None = None, lqe_path: str | None = None) -> None:
     """One non-linear run (section 6.7): X_worst of ``bound_path`` at E(0) = multiple * E_0.
 
-    ``system`` is 'ol' (open loop, LQE observing), 'lqr' or 'lqg'.  E_0 comes from the
+    ``system`` is 'ol' (open loop, LQE observing), 'lqr', 'lqg' or a min-growth loop
+    (CFD_LOOPS).  E_0 comes from the
     open-loop bound artefact ``reference_path``.  Resumes from its checkpoint if one exists.
     """
     model = load_model(model_path)
@@ -258,12 +265,14 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
     wall0 = scale * x0[model.layout.wall]
     K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
     L = read_h5(lqe_path)[0]["L_complex"] if lqe_path else None
-    if system == "lqr":
+    loop = CFD_LOOPS.get(system)
+    if loop == "state-feedback":
         controller = StateFeedback(model, mesh, K, dt, wall0)
-    elif system in ("ol", "lqg"):
-        controller = EstimatorFeedback(model, mesh, L, dt, wall0, K if system == "lqg" else None)
+    elif loop is not None:
+        controller = EstimatorFeedback(model, mesh, L, dt, wall0,
+                                       K if loop == "output-feedback" else None)
     else:
-        raise ValueError(f"system must be 'ol', 'lqr' or 'lqg', got {system!r}")
+        raise ValueError(f"system must be one of {tuple(CFD_LOOPS)}, got {system!r}")
     # The run checkpoints beside the artefact and writes it atomically, so a killed job
     # resumes and leaves no partial artefact.  The checkpoint is only resumed by the same run:
     # same inputs (their seals), system and code, besides what run_simulation sees itself.

@@ -34,6 +34,9 @@ _LOCATIONS = {
     "study_control_map": ("studies", "control_map_figure"),
     "study_scaling": ("studies", "scaling_figure"),
     "study_robustness": ("studies", "robustness_figure"),
+    "study_min_growth_tradeoff": ("min_growth", "tradeoff_figure"),
+    "study_unavoidable_rate": ("min_growth", "unavoidable_rate_figure"),
+    "study_beyond_lqg": ("min_growth", "beyond_lqg_figure"),
 }
 
 

@@ -1,0 +1,98 @@
+"""Figures of the min-growth study: theta against the input, the unavoidable growth rate,
+and the min-growth loops against the paper's LQG in the non-linear runs."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .common import plt, save
+from .studies import _log_contours
+
+
+def _text(values) -> list[str]:
+    return [v.decode() if isinstance(v, bytes) else str(v) for v in np.atleast_1d(values)]
+
+
+def tradeoff_figure(data: dict, stem) -> None:
+    """theta against the peak input for LQR (r sweep), min-growth and the LMI (mu sweep)."""
+    d = data["tradeoff"]
+    family = np.array(_text(d["family"]))
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    styles = {"LQR": ("o-", "C0", "LQR, r = 2 … 16384"),
+              "MinGrowth": ("s-", "C3", "min-growth, refined from LQR(r)"),
+              "LMI": ("^", "C2", "reduced LMI, input bound μ (true θ)")}
+    for name, (marker, color, label) in styles.items():
+        keep = (family == name) & np.isfinite(d["theta"]) & np.isfinite(d["peak_input"])
+        if keep.any():
+            order = np.argsort(d["peak_input"][keep])
+            ax.plot(d["peak_input"][keep][order], d["theta"][keep][order], marker,
+                    color=color, label=label, ms=5)
+    lqr, mg = family == "LQR", family == "MinGrowth"
+    for x0, y0, x1, y1 in zip(d["peak_input"][lqr], d["theta"][lqr], d["peak_input"][mg],
+                              d["theta"][mg], strict=True):
+        ax.annotate("", (x1, y1), (x0, y0), arrowprops={"arrowstyle": "->", "color": "0.6"})
+    a = d["attrs"]
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"peak input $\max_t \|u(t)\|$, worst unit-energy initial state")
+    ax.set_ylabel(r"diachronic bound $\theta$")
+    ax.set_title(f"θ against control effort, (α, β, R) = ({float(a['alpha']):g}, "
+                 f"{float(a['beta']):g}, {float(a['reynolds']):g}), N = {int(a['N'])}",
+                 fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, stem)
+
+
+def unavoidable_rate_figure(data: dict, stem) -> None:
+    """The unavoidable initial growth rate over (alpha, beta), and its ratio to the open
+    loop's largest rate (twice the numerical abscissa, walls at rest)."""
+    d = data["map"]
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.0))
+    a = d["attrs"]
+    fig.suptitle(f"growth no state feedback removes, R = {float(a['reynolds']):g}, "
+                 f"N = {int(a['N'])}", fontsize=10)
+    panels = [(d["unavoidable_rate"], r"$\max_{B^H x = 0} (1/E)\, dE/dt$ at $t = 0$",
+               "unavoidable initial growth rate"),
+              (d["unavoidable_rate"] / d["open_loop_rate"], "ratio",
+               "unavoidable rate / open-loop rate (walls at rest)")]
+    case = [float(x) for x in json.loads(a["paper_point"])]
+    for ax, (values, label, title) in zip(axes, panels, strict=True):
+        _log_contours(fig, ax, d, np.where(values > 0, values, np.nan), label)
+        ax.plot(*case, "ko", mfc="none", ms=9, mew=1.5, clip_on=False,
+                label=f"paper's point ({case[0]:g}, {case[1]:g})")
+        ax.set_xlabel("streamwise wavenumber α")
+        ax.set_ylabel("spanwise wavenumber β")
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+    save(fig, stem)
+
+
+def beyond_lqg_figure(data: dict, stem) -> None:
+    """E(t) and the upper wall velocity |v_u| of the paper's LQG and of the min-growth loops,
+    all from 10^4 E_0: the instability the paper reports, and whether min-growth removes it."""
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True)
+    labels = {"lqg": ("paper's LQG (LQR + LQE)", "k"),
+              "mingrowth": ("min-growth state feedback", "C3"),
+              "mingrowth_of": ("min-growth compensator (min-growth K and L)", "C0")}
+    for name, (label, color) in labels.items():
+        run = data[name]
+        status = str(run["attrs"].get("status", ""))
+        onset = float(run["attrs"].get("onset", np.nan))
+        tag = f", unstable from t = {onset:g}" if np.isfinite(onset) else ", stable"
+        top.semilogy(run["t"], run["E_mesh"], color=color, label=label + tag)
+        bottom.semilogy(run["t"], np.abs(run["vu"]), color=color, label=label)
+        if status == "unstable" and np.isfinite(onset):
+            for ax in (top, bottom):
+                ax.axvline(onset, color=color, ls=":", lw=1)
+    m = float(data["lqg"]["attrs"].get("E0_multiple", np.nan))
+    top.set_title(f"non-linear runs from the worst initial state at {m:g} $E_0$", fontsize=9)
+    top.set_ylabel("transient energy $E$ (mesh)")
+    bottom.set_ylabel(r"upper wall velocity $|\tilde v_u|$")
+    bottom.set_xlabel("$t$")
+    for ax in (top, bottom):
+        ax.grid(True, which="both", alpha=0.3)
+    top.legend(fontsize=8)
+    save(fig, stem)

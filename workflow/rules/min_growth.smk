@@ -1,0 +1,280 @@
+# Beyond the paper: feedback and estimators designed for theta (docs/min_growth.md), part of
+# `make studies`. Designs at the paper's point, the trade-off against LQR, convergence, the
+# unavoidable growth rate, and the min-growth loops in the non-linear runs.
+
+MG = STUDIES["min_growth"]
+MGR = f"{SR}/min_growth"
+MG_CFD = MG["cfd"]
+MG_LOOPS = ["mingrowth", "mingrowth_of"]
+MG_MODEL = dict(
+    alpha=CASE["alpha"],
+    beta=CASE["beta"],
+    reynolds=CASE["reynolds"],
+    outputs=config["outputs"],
+    shear_stress=config["shear_stress"],
+    discretisation=config["discretisation"],
+)
+
+
+rule min_growth_design:
+    input:
+        model_path=f"{RESULTS}/models/N{N_PROD}.h5",
+        lqr_path=f"{RESULTS}/synthesis/lqr_N{N_PROD}.h5",
+        lqe_path=f"{RESULTS}/synthesis/lqe_{LQE_KIND}_N{N_PROD}.h5",
+    output:
+        output=f"{MGR}/design_N{N_PROD}.h5",
+    log:
+        f"{RESULTS}/logs/studies/min_growth_design.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/min_growth_design.tsv"
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    params:
+        stage="min_growth_stages.design_stage",
+        order=MG["order"],
+        dt=config["linsim"]["dt"],
+        t_end=config["linsim"]["t_end"],
+    script:
+        "../scripts/stage.py"
+
+
+rule min_growth_tradeoff_point:
+    output:
+        output=f"{MGR}/tradeoff/r{{r}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/min_growth_tradeoff_r{{r}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/min_growth_tradeoff_r{{r}}.tsv"
+    wildcard_constraints:
+        r=NUMBER,
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    params:
+        **MG_MODEL,
+        stage="min_growth_stages.tradeoff_point_stage",
+        N=MG["N"],
+        r=lambda wc: float(wc.r),
+        order=MG["order"],
+    script:
+        "../scripts/stage.py"
+
+
+rule min_growth_tradeoff:
+    input:
+        points=[f"{MGR}/tradeoff/r{number_label(r)}.h5" for r in config["lqr"]["r_sweep"]],
+    output:
+        output=f"{MGR}/tradeoff.h5",
+        csv=f"{MGR}/tradeoff.csv",
+        md=f"{MGR}/tradeoff.md",
+    log:
+        f"{RESULTS}/logs/studies/min_growth_tradeoff.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/min_growth_tradeoff.tsv"
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    params:
+        **MG_MODEL,
+        stage="min_growth_stages.tradeoff_stage",
+        N=MG["N"],
+        mu_values=MG["mu"],
+        order=MG["order"],
+        r=config["lqr"]["r"],
+    script:
+        "../scripts/stage.py"
+
+
+rule min_growth_convergence:
+    output:
+        output=f"{MGR}/convergence.h5",
+        csv=f"{MGR}/convergence.csv",
+    log:
+        f"{RESULTS}/logs/studies/min_growth_convergence.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/min_growth_convergence.tsv"
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    params:
+        **MG_MODEL,
+        stage="min_growth_stages.convergence_stage",
+        r=config["lqr"]["r"],
+        orders=MG["orders"],
+        order=MG["order"],
+        N_values=MG["N_values"],
+        N=MG["N"],
+    script:
+        "../scripts/stage.py"
+
+
+rule unavoidable_rate_map:
+    output:
+        output=f"{MGR}/unavoidable_rate_map.h5",
+        csv=f"{MGR}/unavoidable_rate_map.csv",
+    log:
+        f"{RESULTS}/logs/studies/unavoidable_rate_map.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/unavoidable_rate_map.tsv"
+    resources:
+        runtime=30,
+        mem_mb=1000,
+    params:
+        stage="min_growth_stages.unavoidable_map_stage",
+        reynolds=MAPS["reynolds"],
+        N=MG["map_N"],
+        alphas=[float(a) for a in MAP_ALPHAS],
+        betas=[float(b) for b in MAP_BETAS],
+        paper_point=list(PAPER_POINT),
+        outputs=config["outputs"],
+        shear_stress=config["shear_stress"],
+        discretisation=config["discretisation"],
+    script:
+        "../scripts/stage.py"
+
+
+def min_growth_cfd_inputs(wildcards):
+    """A min-growth CFD run reads the production model, E_0 and the design artefact (its
+    gains K_complex, L_complex and the min-growth loop's X_worst)."""
+    design = f"{MGR}/design_N{N_PROD}.h5"
+    return {
+        "model_path": f"{RESULTS}/models/N{N_PROD}.h5",
+        "reference_path": f"{RESULTS}/bounds/open_loop_N{N_PROD}.h5",
+        "bound_path": design,
+        "lqr_path": design,
+        "lqe_path": design,
+    }
+
+
+MG_CFD_PARAMS = CFD_RUN_PARAMS | {"t_end": MG_CFD["t_end"]}
+
+
+rule min_growth_cfd_run:
+    input:
+        unpack(min_growth_cfd_inputs),
+    output:
+        output=f"{MGR}/cfd/{{loop}}_m{{m}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/cfd_{{loop}}_m{{m}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/cfd_{{loop}}_m{{m}}.tsv"
+    wildcard_constraints:
+        loop="|".join(MG_LOOPS),
+    threads: 1
+    resources:
+        runtime=scaled(60),
+        mem_mb=scaled(2000),
+    params:
+        **MG_CFD_PARAMS,
+        system=lambda wc: wc.loop,
+        multiple=lambda wc: int(wc.m),
+        grid=CFD["grid"],
+    script:
+        "../scripts/stage.py"
+
+
+def mg_member_grid(wc):
+    return CONV["grids"][int(wc.i)] if wc.kind == "grid" else CFD["grid"]
+
+
+def mg_member_dt(wc):
+    return CONV["dt"][int(wc.i)] if wc.kind == "dt" else CFD["dt"]
+
+
+rule min_growth_cfd_member:
+    input:
+        unpack(min_growth_cfd_inputs),
+    output:
+        output=f"{MGR}/cfd/convergence/{{loop}}_m{{m}}_{{kind}}_{{i}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/cfd_{{loop}}_m{{m}}_{{kind}}_{{i}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/cfd_{{loop}}_m{{m}}_{{kind}}_{{i}}.tsv"
+    wildcard_constraints:
+        loop="|".join(MG_LOOPS),
+        kind="grid|dt",
+    threads: 1
+    resources:
+        runtime=scaled(60),
+        mem_mb=scaled(4000),
+    params:
+        **(MG_CFD_PARAMS | {"dt": mg_member_dt}),
+        system=lambda wc: wc.loop,
+        multiple=lambda wc: int(wc.m),
+        grid=mg_member_grid,
+    script:
+        "../scripts/stage.py"
+
+
+def beyond_table3_inputs():
+    """Every min-growth production run and its study members, named as cfd_tables reads."""
+    inputs = {}
+    for loop in MG_LOOPS:
+        for m in MG_CFD["runs"]:
+            run = run_name(loop, m)
+            inputs[run] = f"{MGR}/cfd/{run}.h5"
+            for kind, members in (("grid", CONV["grids"]), ("dt", CONV["dt"])):
+                for i in range(len(members)):
+                    inputs[study_input(run, kind, i)] = f"{MGR}/cfd/convergence/{run}_{kind}_{i}.h5"
+    return inputs
+
+
+rule beyond_table3:
+    input:
+        **beyond_table3_inputs(),
+    output:
+        csv=f"{SR}/beyond_table3.csv",
+        md=f"{SR}/beyond_table3.md",
+    log:
+        f"{RESULTS}/logs/studies/beyond_table3.log",
+    params:
+        stage="min_growth_stages.beyond_table3_stage",
+        window=MG_CFD["t_end"],
+    script:
+        "../scripts/stage.py"
+
+
+MG_LQG = run_name("lqg", 10000)
+MG_FIGURES = {
+    "study_min_growth_tradeoff": ("min_growth_tradeoff", {"tradeoff": f"{MGR}/tradeoff.h5"}),
+    "study_unavoidable_rate": (
+        "unavoidable_rate",
+        {"map": f"{MGR}/unavoidable_rate_map.h5"},
+    ),
+    "study_beyond_lqg": (
+        "beyond_lqg",
+        {
+            "lqg": f"{RESULTS}/cfd/{MG_LQG}.h5",
+            **{loop: f"{MGR}/cfd/{run_name(loop, max(MG_CFD['runs']))}.h5" for loop in MG_LOOPS},
+        },
+    ),
+}
+
+
+for _name, (_stem, _inputs) in MG_FIGURES.items():
+
+    rule:
+        name:
+            _name
+        input:
+            **_inputs,
+        output:
+            output_png=report(
+                f"{SR}/{_stem}.png", caption=f"../report/{_name}.rst", category="Studies"
+            ),
+            output_pdf=f"{SR}/{_stem}.pdf",
+        log:
+            f"{RESULTS}/logs/studies/{_name}.log",
+        params:
+            stage="pipeline.figure_stage",
+            figure=_name,
+        script:
+            "../scripts/stage.py"
+
+
+def min_growth_targets():
+    figures = [f"{SR}/{stem}.{ext}" for stem, _ in MG_FIGURES.values() for ext in ("png", "pdf")]
+    tables = [f"{SR}/beyond_table3.{ext}" for ext in ("csv", "md")]
+    tables += [f"{MGR}/tradeoff.md", f"{MGR}/convergence.csv", f"{MGR}/design_N{N_PROD}.h5"]
+    return figures + tables
