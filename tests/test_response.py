@@ -1,0 +1,156 @@
+"""H-infinity and H2 of the flow's forcing response (docs/response.md)."""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import control
+import numpy as np
+import pytest
+from numpy.polynomial.legendre import leggauss
+
+from poiseuille_control import response as rs
+from poiseuille_control.bounds import UnstableSystemError
+from poiseuille_control.energy import ENERGY_PREFACTOR, energy_factor
+from poiseuille_control.model import FlowParameters, build_model, real_form
+from poiseuille_control.synthesis import lqe, lqr
+
+PAPER = (0.0, 2.044, 5000.0)
+
+
+@cache
+def model(alpha: float, beta: float, reynolds: float, N: int, discretisation: str = "weak"):
+    return build_model(FlowParameters(alpha, beta, reynolds, N), outputs="both",
+                       shear_stress=True, discretisation=discretisation)
+
+
+@cache
+def open_loop(alpha: float, beta: float, reynolds: float, N: int) -> rs.Response:
+    return rs.norms(rs.open_loop_system(model(alpha, beta, reynolds, N)))
+
+
+def reference_norms(system: rs.EnergySystem) -> tuple[float, float]:
+    """python-control's H-infinity (slycot's ab13dd) and H2 of the real-split system.
+
+    Real white noise in [Re f; Im f] of unit variance each is complex noise of variance 2,
+    so the real-split H2 is sqrt(2) times the complex one.
+    """
+    ss = control.ss(real_form(system.A), real_form(system.B), real_form(system.C), 0)
+    return (float(control.system_norm(ss, p="inf", tol=1e-12)),
+            float(control.system_norm(ss, p=2)) / math.sqrt(2.0))
+
+
+def assert_matches_python_control(system: rs.EnergySystem) -> None:
+    result = rs.norms(system)
+    hinf, h2 = reference_norms(system)
+    assert result.hinf == pytest.approx(hinf, rel=1e-9)
+    assert result.h2 == pytest.approx(h2, rel=1e-9)
+    assert rs.sigma_max(system, [result.omega_peak])[0] == pytest.approx(result.hinf, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_systems_match_python_control(seed):
+    rng = np.random.default_rng(seed)
+    n, m, p = rng.integers(2, 9, size=3)
+    A = rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n))
+    A -= (np.linalg.eigvals(A).real.max() + rng.uniform(0.05, 1.0)) * np.eye(n)
+    B = rng.normal(size=(n, m)) + 1j * rng.normal(size=(n, m))
+    C = rng.normal(size=(p, n)) + 1j * rng.normal(size=(p, n))
+    assert_matches_python_control(rs.EnergySystem(A, B, C))
+
+
+def test_open_loop_and_every_loop_match_python_control():
+    m = model(1.0, 1.0, 2000.0, 16)
+    K = lqr(m, 128.0).K_complex
+    L = lqe(m, 2**-6, process_noise_kind="tuned-outer").L_complex
+    for system in ("ol", "lqr", "lqg"):
+        assert_matches_python_control(rs.loop_system(m, system, K, L))
+
+
+def test_the_peak_is_the_supremum_of_the_curve():
+    system = rs.open_loop_system(model(1.0, 1.0, 2000.0, 24))
+    result = rs.norms(system)
+    omegas = result.omega_peak + np.linspace(-0.5, 0.5, 201)
+    assert rs.sigma_max(system, omegas).max() <= result.hinf * (1 + 1e-12)
+
+
+def test_alpha_zero_h2_squared_is_c1_R_plus_c3_R_cubed():
+    """At alpha = 0, A(R) = L/R + coupling: T(Omega/R) = R T1 + R^2 T2 with T1 the diagonal
+    (Orr-Sommerfeld, Squire) blocks and T2 the coupling, energy-orthogonal to them, so
+    H2^2 = (1/2 pi) int |T|_F^2 d omega = c1 R + c3 R^3 exactly (no R^2 term)."""
+    R = np.array([500.0, 1000.0, 2000.0, 4000.0])
+    h2_squared = np.array([open_loop(0.0, 2.044, r, 32).h2 ** 2 for r in R])
+    fit = np.column_stack([R, R**3])
+    c, *_ = np.linalg.lstsq(fit[:3], h2_squared[:3], rcond=None)
+    assert fit[:3] @ c == pytest.approx(h2_squared[:3], rel=1e-10)
+    assert fit[3] @ c == pytest.approx(h2_squared[3], rel=1e-8)
+    assert c[0] > 0 and c[1] > 0
+
+
+def test_alpha_zero_peak_grows_like_R_squared_at_zero_frequency():
+    """Streamwise-constant forcing: H-infinity ~ R^2 (Jovanovic & Bamieh 2005), the local
+    exponent d ln H / d ln R tending to 2 as the O(R) part becomes negligible; the peak is
+    steady forcing (omega = 0)."""
+    R = [1000.0, 2000.0, 4000.0, 8000.0]
+    results = [open_loop(0.0, 2.044, r, 32) for r in R]
+    exponents = [math.log2(b.hinf / a.hinf) for a, b in zip(results, results[1:], strict=False)]
+    gaps = np.abs(2.0 - np.array(exponents))
+    assert gaps[-1] < 1e-4
+    assert np.all(gaps[1:] < gaps[:-1] / 3)
+    assert all(abs(r.omega_peak) < 1e-10 for r in results)
+
+
+def test_hinf_and_peak_frequency_converge_in_N():
+    coarse, fine = open_loop(1.0, 1.0, 2000.0, 60), open_loop(1.0, 1.0, 2000.0, 100)
+    assert coarse.hinf == pytest.approx(fine.hinf, rel=1e-6)
+    assert coarse.omega_peak == pytest.approx(fine.omega_peak, rel=1e-6)
+    assert fine.omega_peak < 0  # e^{i omega t}: downstream travelling waves have omega < 0
+    assert fine.h2 > coarse.h2  # converging algebraically from below (docs/response.md)
+
+
+def test_steady_streamwise_forcing_at_alpha_zero_has_the_exact_response():
+    """f = (cos(pi y / 2), 0, 0) at alpha = 0 is solenoidal and drives the Squire equation
+    alone: (1/R)(D^2 - beta^2) u = -f gives u = R f / ((pi/2)^2 + beta^2).  The forcing
+    enters through its energy projection (B = I in energy coordinates), so the response
+    energy over the forcing energy checks both normalisations."""
+    alpha, beta, reynolds, N = 0.0, 2.044, 5000.0, 40
+    m = model(alpha, beta, reynolds, N)
+    system = rs.open_loop_system(m)
+    nodes, weights = leggauss(N + 2)
+    k = math.hypot(alpha, beta)
+    eta = 1j * beta * np.cos(np.pi * nodes / 2)  # eta = i beta u at alpha = 0
+    scale = np.sqrt(ENERGY_PREFACTOR * weights)
+    values = np.concatenate([0 * nodes, 0 * nodes, scale * eta / k])
+    S = energy_factor(m, "internal")[:, m.layout.interior]
+    U, _ = np.linalg.qr(S)
+    f = U.conj().T @ values  # the projection, in energy coordinates
+    assert np.linalg.norm(f) == pytest.approx(np.linalg.norm(values), rel=1e-12)
+    z = np.linalg.solve(-system.A, f)
+    gain = np.linalg.norm(z) / np.linalg.norm(f)
+    assert gain == pytest.approx(reynolds / ((np.pi / 2) ** 2 + beta**2), rel=1e-10)
+    # and the field: u(y) of the response
+    _, R_S = np.linalg.qr(S)
+    x = np.zeros(m.layout.size, dtype=complex)
+    x[m.layout.interior] = np.linalg.solve(R_S, z)
+    y = np.linspace(-1, 1, 11)
+    u = m.profiles(m.to_paper @ x, y)["u"]
+    np.testing.assert_allclose(u, reynolds * np.cos(np.pi * y / 2) / ((np.pi / 2) ** 2 + beta**2),
+                               atol=1e-8 * reynolds)
+
+
+def test_control_reduces_the_peak_at_the_papers_point():
+    m = model(*PAPER, 32)
+    K = lqr(m, 128.0).K_complex
+    ol = open_loop(*PAPER, 32)
+    closed = rs.norms(rs.state_feedback_system(m, K))
+    assert closed.hinf < ol.hinf and closed.h2 < ol.h2
+
+
+def test_unstable_and_strong_form_systems_are_refused():
+    with pytest.raises(UnstableSystemError, match="not asymptotically stable"):
+        rs.norms(rs.open_loop_system(model(1.0, 0.0, 10000.0, 40)))
+    with pytest.raises(ValueError, match="energy-Galerkin"):
+        rs.open_loop_system(model(0.0, 2.0, 1000.0, 16, "collocation"))
+    with pytest.raises(ValueError, match="system must be one of"):
+        rs.loop_system(model(0.0, 2.0, 1000.0, 16), "lqe")
