@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from functools import cache
 
@@ -154,3 +155,33 @@ def test_unstable_and_strong_form_systems_are_refused():
         rs.open_loop_system(model(0.0, 2.0, 1000.0, 16, "collocation"))
     with pytest.raises(ValueError, match="system must be one of"):
         rs.loop_system(model(0.0, 2.0, 1000.0, 16), "lqe")
+
+
+def test_cli_prints_the_norms_as_json(capsys):
+    from poiseuille_control.cli import main
+
+    flow = ["--alpha", "1", "--beta", "1", "--reynolds", "2000", "--N", "24"]
+    assert main(["response", *flow, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"system", "hinf", "omega_peak", "h2"}
+    expected = open_loop(1.0, 1.0, 2000.0, 24)
+    assert out["hinf"] == pytest.approx(expected.hinf, rel=1e-12)
+    assert out["omega_peak"] == pytest.approx(expected.omega_peak, rel=1e-9)
+    assert main(["response", *flow, "--system", "lqr", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["hinf"] < expected.hinf
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "40"], "not asymptotically"),
+    (["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--N", "16",
+      "--discretisation", "collocation"], "energy-Galerkin"),
+    (["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--N", "16", "--s", "0"], "s must"),
+])
+def test_cli_errors_are_one_line_with_exit_2(capsys, args, message):
+    from poiseuille_control.cli import main
+
+    with pytest.raises(SystemExit) as exit_info:
+        main(["response", *args])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

@@ -1,4 +1,4 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (issue 2, section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal,response} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
@@ -110,6 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
     _add_optimal_parser(sub)
+    _add_response_parser(sub)
     return parser
 
 
@@ -175,6 +176,9 @@ def _lines(args: argparse.Namespace, result: dict) -> list[str]:
         return lines
     if args.command == "optimal":
         return [_optimal_text(result)]
+    if args.command == "response":
+        return [f"H-infinity = {result['hinf']:.8g} at omega_peak = {result['omega_peak']:.6g}, "
+                f"H2 = {result['h2']:.8g}"]
     return [f"{re: .12e} {im:+.12e}j" for re, im in result["eigenvalues"]]
 
 
@@ -217,12 +221,45 @@ def _optimal_text(result: dict) -> str:
             f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
 
 
+RESPONSE_HELP = (
+    "forcing response (docs/response.md): H-infinity = sup_omega sigma_max of the map from "
+    "body forcing to velocity, both in the energy norm, its frequency omega_peak, and H2. "
+    "Modes are exp(i(alpha x + beta z + omega t)): a wave travelling downstream (alpha > 0) "
+    "at phase speed c has omega = -alpha c. ol: walls at rest; lqr, lqg: forcing of the "
+    "fluid, output the energy of the whole plant state"
+)
+
+
+def _add_response_parser(sub) -> None:
+    """``response``: H-infinity, omega_peak and H2 of the open loop or a loop."""
+    response = sub.add_parser("response", help="H-infinity and H2 of the forcing response",
+                              description=RESPONSE_HELP)
+    _flow_arguments(response)
+    response.add_argument("--system", choices=("ol", "lqr", "lqg"), default="ol")
+    response.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    response.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
+                          help="LQE measurement-noise weight (lqg; process noise tuned-outer, "
+                               "both wall shear stresses measured)")
+
+
+def _response(args: argparse.Namespace) -> dict:
+    from .response import loop_response
+
+    params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
+    model = build_model(params, outputs="both", shear_stress=True,
+                        discretisation=args.discretisation)
+    result = loop_response(model, args.system, args.r, args.s)
+    return {"system": args.system, "hinf": result.hinf, "omega_peak": result.omega_peak,
+            "h2": result.h2}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         with threadpool_limits(1):
-            result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal}[args.command](args)
+            result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
+                      "response": _response}[args.command](args)
     # ValueError: combinations the parser cannot see, UnstableSystemError, LinAlgError;
     # RuntimeError: RiccatiAccuracyError (residual above the paper's threshold, section 6.1).
     except (ValueError, RuntimeError, ArithmeticError, MemoryError) as err:

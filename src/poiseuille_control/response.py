@@ -291,3 +291,22 @@ def loop_system(model: PlantModel, system: str, K_complex: NDArray | None = None
             raise ValueError("the LQG loop needs gains K and L")
         return lqg_system(model, K_complex, L_complex)
     raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
+
+
+def loop_response(model: PlantModel, system: str = "ol", r: float = 128.0,
+                  s: float = 2.0**-6, process_noise: str = "tuned-outer") -> Response:
+    """:func:`norms` of one loop of ``model``, designing its gains: LQR with weight r
+    (eq. 6-7), LQE with weight s and the process noise of eq. 16 (eq. 12-16).  The LQG loop's
+    estimator sees ``model``'s outputs: build it as the workflow does (config ``outputs``,
+    ``shear_stress``)."""
+    from .synthesis import lqe, lqr  # the open loop needs no Riccati solver
+
+    if system not in SYSTEMS:
+        raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
+    _require_galerkin(model)
+    K = L = None
+    if system in ("lqr", "lqg"):
+        K = lqr(model, float(r)).K_complex
+    if system == "lqg":
+        L = lqe(model, float(s), process_noise_kind=process_noise).L_complex
+    return norms(loop_system(model, system, K, L))
