@@ -83,6 +83,10 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
     alpha: {start: 0.0, stop: 2.0, num: 17}   # 0.125 apart: the LQR optimum sits at alpha ~ 0.15-0.3
     beta: {start: 0.0, stop: 4.0, num: 9}
     r: 128.0
+  response:                  # forcing response (docs/response.md): H-infinity and H2 maps on
+                             # the maps' grid, the worst H-infinity on the scaling's grid and R
+    tolerance: 1.0e-6        # N: H-infinity converges spectrally (H2 only like 1/N)
+    frequency: {omega_min: 1.0e-5, omega_max: 10.0, num: 121}   # |omega| of sigma_max(omega)
   robustness:                # the paper's LQR and LQG (case, lqr.r, lqe.*) at other R
     tolerance: 1.0e-3        # theta_LQG converges ~1/N (the estimator's noise is defined per
                              # collocation point): changes 4.9e-3 ... 1.4e-4 from N = 24 to 128

@@ -77,6 +77,9 @@ studies:
     beta: {start: 0.0, stop: 4.0, num: 3}
     r: 128.0
     lqr_tolerance: 1.0e-2    # (set here: config.yaml's value would apply otherwise)
+  response:
+    tolerance: 1.0e-4
+    frequency: {omega_min: 1.0e-4, omega_max: 10.0, num: 21}
   robustness:
     tolerance: 1.0e-2
     design_reynolds: 5000.0

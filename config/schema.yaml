@@ -163,7 +163,7 @@ properties:
   studies:
     type: object
     additionalProperties: false
-    required: [tolerance, N_candidates, maps, scaling, robustness]
+    required: [tolerance, N_candidates, maps, scaling, response, robustness]
     properties:
       tolerance: {$ref: "#/definitions/positive"}
       N_candidates:
@@ -194,6 +194,20 @@ properties:
           alpha: {$ref: "#/definitions/axis"}
           beta: {$ref: "#/definitions/axis"}
           r: {$ref: "#/definitions/positive"}
+      response:
+        type: object
+        additionalProperties: false
+        required: [tolerance, frequency]
+        properties:
+          tolerance: {$ref: "#/definitions/positive"}
+          frequency:
+            type: object
+            additionalProperties: false
+            required: [omega_min, omega_max, num]
+            properties:
+              omega_min: {$ref: "#/definitions/positive"}
+              omega_max: {$ref: "#/definitions/positive"}
+              num: {type: integer, minimum: 2}
       robustness:
         type: object
         additionalProperties: false

@@ -70,6 +70,7 @@ class Response:
     hinf: float
     omega_peak: float
     h2: float
+    abscissa: float  # max Re(lambda): the decay rate of the slowest mode
     iterations: int = 0
 
 
@@ -206,7 +207,10 @@ def hinf_norm(system: EnergySystem, rtol: float = HINF_RTOL) -> tuple[float, flo
     (or none whose interval beats gamma) means sigma_max <= gamma everywhere.  The peak is
     then polished inside the last interval by a root of d sigma_max / d omega.
     """
-    freq = _Frequency(system)
+    return _hinf(_Frequency(system), system, rtol)
+
+
+def _hinf(freq: _Frequency, system: EnergySystem, rtol: float) -> tuple[float, float, int]:
     eigenvalues = freq.eigenvalues
     _require_stable(eigenvalues)
     damping = np.abs(eigenvalues.real) / np.maximum(np.abs(eigenvalues), 1e-300)
@@ -272,8 +276,10 @@ def sigma_max(system: EnergySystem, omegas: NDArray) -> NDArray[np.float64]:
 
 def norms(system: EnergySystem) -> Response:
     """H-infinity, omega_peak and H2 of one system."""
-    hinf, omega, iterations = hinf_norm(system)
-    return Response(hinf, omega, h2_norm(system), iterations)
+    freq = _Frequency(system)
+    hinf, omega, iterations = _hinf(freq, system, HINF_RTOL)
+    return Response(hinf, omega, h2_norm(system), float(freq.eigenvalues.real.max()),
+                    iterations)
 
 
 def loop_system(model: PlantModel, system: str, K_complex: NDArray | None = None,

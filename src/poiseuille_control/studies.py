@@ -182,19 +182,21 @@ MAP_FIELDS = ("theta", "t_max", "growth_rate", "status", "residual")
 
 
 def map_row(point: PointFunction, alpha: float, betas: Sequence[float],
-            progress: Progress | None = None) -> dict[str, NDArray]:
-    """One row of a map: every beta at one alpha (one workflow chunk)."""
+            progress: Progress | None = None, fields: Sequence[str] = MAP_FIELDS
+            ) -> dict[str, NDArray]:
+    """One row of a map: every beta at one alpha (one workflow chunk); ``fields`` are the
+    attributes of the point results kept (``status`` among them)."""
     results = []
     for beta in betas:
         results.append(point(float(alpha), float(beta)))
         if progress is not None:
             progress.step()
-    row = {name: np.array([getattr(p, name) for p in results]) for name in MAP_FIELDS}
+    row = {name: np.array([getattr(p, name) for p in results]) for name in fields}
     row["status"] = row["status"].astype(np.int64)
     return row | {"alpha": np.float64(alpha), "beta": np.asarray(betas, dtype=float)}
 
 
-def merge_rows(rows: Sequence[dict]) -> dict[str, NDArray]:
+def merge_rows(rows: Sequence[dict], fields: Sequence[str] = MAP_FIELDS) -> dict[str, NDArray]:
     """Stack rows (any order) into maps indexed [alpha, beta]; the rows must share beta."""
     rows = sorted(rows, key=lambda row: float(row["alpha"]))
     betas = np.asarray(rows[0]["beta"])
@@ -204,7 +206,7 @@ def merge_rows(rows: Sequence[dict]) -> dict[str, NDArray]:
     alphas = np.array([float(row["alpha"]) for row in rows])
     if len(np.unique(alphas)) != len(alphas):
         raise ValueError(f"duplicate alpha rows: {alphas}")
-    merged = {name: np.stack([np.asarray(row[name]) for row in rows]) for name in MAP_FIELDS}
+    merged = {name: np.stack([np.asarray(row[name]) for row in rows]) for name in fields}
     return merged | {"alpha": alphas, "beta": betas}
 
 

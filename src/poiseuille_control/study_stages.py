@@ -22,6 +22,7 @@ from .model import DISCRETISATIONS, FlowParameters, build_model
 from .studies import (
     EXCLUDED,
     FAILED,
+    MAP_FIELDS,
     OK,
     STATUS_NAMES,
     UNSTABLE,
@@ -101,9 +102,10 @@ def map_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: fl
                            "discretisation": discretisation})
 
 
-def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[float]) -> dict:
+def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[float],
+               fields: Sequence[str] = MAP_FIELDS) -> dict:
     """Stack chunk artefacts into a map and check it covers exactly the configured grid."""
-    merged = merge_rows([read_h5(path)[0] for path in chunks])
+    merged = merge_rows([read_h5(path)[0] for path in chunks], fields)
 
     def same(values, grid) -> bool:
         values, grid = np.asarray(values, float), np.asarray(grid, float)

@@ -4,11 +4,13 @@
 # out the parameters it was computed with, so a changed grid or N reruns only the chunks
 # it changes; N comes from a convergence check (a checkpoint) that the chunk paths carry.
 include: "studies_common.smk"
+include: "response.smk"
 
 
 rule studies:
     input:
         studies_targets(),
+        response_targets(),
 
 
 checkpoint study_map_resolution:

@@ -34,6 +34,10 @@ _LOCATIONS = {
     "study_control_map": ("studies", "control_map_figure"),
     "study_scaling": ("studies", "scaling_figure"),
     "study_robustness": ("studies", "robustness_figure"),
+    "study_response_map": ("response", "response_map_figure"),
+    "study_response_control_map": ("response", "response_control_map_figure"),
+    "study_response_scaling": ("response", "response_scaling_figure"),
+    "study_response_frequency": ("response", "response_frequency_figure"),
 }
 
 
