@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 from .common import plt, save
 from .studies import OK, _log_contours, _mark_points
@@ -81,6 +82,7 @@ def response_scaling_figure(data: dict, stem) -> None:
     ax1.set_ylabel("H₂ at the same (α, β)")
     ax2.set_ylabel("worst wavenumbers")
     for ax in (ax0, ax1, ax2):
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("Reynolds number R")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
@@ -105,6 +107,7 @@ def response_frequency_figure(data: dict, stem) -> None:
         pos, neg = omega > 0, omega < 0
         hinf, h2 = float(d[f"{system}/hinf"]), float(d[f"{system}/h2"])
         w_pk = float(d[f"{system}/omega_peak"])
+        w_pk = 0.0 if abs(w_pk) < 1e-9 else w_pk  # steady forcing, to round-off
         ax.loglog(omega[pos], sigma[pos], "-", color=color,
                   label=f"{LOOP_NAMES[system]}: H∞ = {hinf:.5g} at ω = {w_pk:.3g}, "
                         f"H₂ = {h2:.5g}")
