@@ -185,3 +185,65 @@ def test_cli_errors_are_one_line_with_exit_2(capsys, args, message):
     assert exit_info.value.code == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+# --- the studies ------------------------------------------------------------------------
+
+def test_map_points_carry_status_and_match_the_norms():
+    from poiseuille_control import response_studies as rst
+    from poiseuille_control.studies import EXCLUDED, OK, UNSTABLE
+
+    assert rst.response_point(0.0, 0.0, 2000.0, 16).status == EXCLUDED
+    unstable = rst.response_point(1.0, 0.0, 10000.0, 40)
+    assert unstable.status == UNSTABLE and unstable.growth_rate > 0
+    assert math.isinf(unstable.hinf)
+    point = rst.response_point(1.0, 1.0, 2000.0, 24)
+    assert point.status == OK and point.hinf == open_loop(1.0, 1.0, 2000.0, 24).hinf
+    stabilised = rst.response_point(1.0, 0.0, 10000.0, 40, "lqr", 128.0)
+    assert stabilised.status == OK and stabilised.growth_rate < 0
+
+
+def test_the_worst_pair_of_the_open_loop_is_streamwise_constant():
+    """The H-infinity optimum lies on alpha = 0 (streamwise-constant forcing is the most
+    amplified, Jovanovic & Bamieh 2005) and beats every grid point."""
+    from poiseuille_control import response_studies as rst
+    from poiseuille_control.studies import axis
+
+    opt = rst.response_optimum("ol", 1000.0, axis(0.0, 1.0, 3), axis(0.5, 3.0, 3), [16, 20],
+                               1e-6)
+    assert opt.alpha == 0.0 and 1.0 < opt.beta < 2.5
+    assert opt.point.hinf >= np.nanmax(opt.grid["hinf"])
+    assert opt.N == 16 and opt.resolution.changes[-1] <= 1e-6
+
+
+def test_stages_write_maps_and_frequency_artefacts_that_draw(tmp_path):
+    from poiseuille_control import response_stages as stages
+    from poiseuille_control.artefacts import read_h5
+    from poiseuille_control.plots import FIGURES
+    from poiseuille_control.studies import number_label
+
+    alphas, betas = [0.0, 1.0], "0-2x2"
+    resolution = tmp_path / "resolution.h5"
+    stages.response_resolution_stage(str(resolution), "ol", 2000.0, [(1.0, 2.0)], [16, 20, 24],
+                                     1e-2)
+    N = int(read_h5(resolution)[0]["N"])
+    chunks = []
+    for a in alphas:
+        chunks.append(str(tmp_path / f"alpha{number_label(a)}.h5"))
+        stages.response_chunk_stage(chunks[-1], "ol", 2000.0, N, a, betas)
+    out, csv = tmp_path / "map.h5", tmp_path / "map.csv"
+    stages.response_map_merge_stage(str(resolution), str(out), str(csv), "ol", 2000.0, alphas,
+                                    [0.0, 2.0], chunks, [0.0, 2.044])
+    data, attrs = read_h5(out)
+    assert data["hinf"].shape == (2, 2) and data["grid_maximum/alpha"] == 0.0
+    assert csv.read_text().count("\n") == 5
+    FIGURES["study_response_map"]({"map": data | {"attrs": attrs}}, tmp_path / "map")
+    freq = tmp_path / "frequency.h5"
+    stages.response_frequency_stage(str(freq), str(tmp_path / "f.csv"), 0.0, 2.044, 5000.0, 16,
+                                    128.0, 2**-6, "tuned-outer", "both", True, 1e-3, 1.0, 5)
+    data, attrs = read_h5(freq)
+    for system in ("ol", "lqr", "lqg"):
+        assert data[f"{system}/sigma_max"].max() <= data[f"{system}/hinf"] * (1 + 1e-12)
+    FIGURES["study_response_frequency"]({"frequency": data | {"attrs": attrs}},
+                                        tmp_path / "frequency")
+    assert (tmp_path / "frequency.png").stat().st_size > 1000

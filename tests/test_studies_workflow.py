@@ -21,7 +21,11 @@ pytestmark = pytest.mark.e2e
 STUDY_RULES = {"study_map_resolution", "growth_map_chunk", "control_map_chunk", "growth_map",
                "control_map", "scaling_chunk", "reynolds_scaling", "robustness_resolution",
                "robustness_design", "robustness_chunk", "robustness", "study_growth_map",
-               "study_control_map", "study_scaling", "study_robustness", "studies"}
+               "study_control_map", "study_scaling", "study_robustness", "studies",
+               "response_map_resolution", "response_map_chunk", "response_map",
+               "response_control_map", "response_scaling_chunk", "response_scaling",
+               "response_frequency", "study_response_map", "study_response_control_map",
+               "study_response_scaling", "study_response_frequency"}
 
 
 def snakemake(work, *args: str, config: str = "config/quick.yaml"):
@@ -39,7 +43,8 @@ def studied(tmp_path_factory):
 
 
 def test_studies_write_artefact_csv_and_figure_each(studied):
-    for stem in ("growth_map", "control_map", "reynolds_scaling", "robustness"):
+    for stem in ("growth_map", "control_map", "reynolds_scaling", "robustness", "response_map",
+                 "response_control_map", "response_scaling", "response_frequency"):
         for ext in ("h5", "csv", "png", "pdf"):
             assert (studied / f"results/studies/{stem}.{ext}").stat().st_size > 200
         data, attrs = read_h5(studied / f"results/studies/{stem}.h5")
@@ -69,15 +74,19 @@ def test_refining_alpha_runs_only_the_new_rows(studied):
     config = with_config(studied, lambda c: c["studies"]["maps"]["alpha"].update(num=5))
     rules = planned_rules(snakemake(studied, "studies", "-n", config=config))
     assert rules.pop("growth_map_chunk") == 2 and rules.pop("control_map_chunk") == 2
+    assert rules.pop("response_map_chunk") == 4  # the open-loop and LQR response maps
     assert set(rules) == {"growth_map", "control_map", "study_growth_map",
-                          "study_control_map", "studies"}
+                          "study_control_map", "response_map", "response_control_map",
+                          "study_response_map", "study_response_control_map", "studies"}
 
 
 def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
     config = with_config(studied, lambda c: c["studies"]["maps"]["beta"].update(num=4))
     rules = planned_rules(snakemake(studied, "studies", "-n", config=config))
     assert rules["growth_map_chunk"] == rules["control_map_chunk"] == 3
-    assert not {"scaling_chunk", "robustness_chunk", "study_map_resolution"} & set(rules)
+    assert rules["response_map_chunk"] == 6
+    assert not {"scaling_chunk", "robustness_chunk", "study_map_resolution",
+                "response_scaling_chunk", "response_frequency"} & set(rules)
 
 
 def test_bad_studies_config_is_one_line(studied):
@@ -95,3 +104,4 @@ def test_report_has_the_study_figures_with_their_N(studied):
     assert "Growth map (beyond the paper)" in html
     assert f"with N = {int(attrs['N'])}" in html
     assert "Off-design robustness" in html
+    assert "Forcing-response map, open loop" in html and "Largest singular value" in html
