@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
+from scipy.linalg import lapack
 from scipy.optimize import brentq, minimize_scalar
 
 from .bounds import UnstableSystemError
@@ -166,11 +167,29 @@ class _Frequency:
         return float(sla.svdvals(G, check_finite=False)[0])
 
     def slope(self, omega: float) -> float:
-        """d sigma_max / d omega = Re(u^H G'(omega) v), G' = -i C (i omega - A)^-2 B."""
+        """d sigma_max / d omega = Re(u^H G'(omega) v), G' = -i C (i omega - A)^-2 B.
+
+        For the resolvent, sigma_max = 1 / s with s = sigma_min(M), M = i omega - T, and
+        ds/d omega = Re(u^H i v) for the singular vectors of s: one SVD, no solves.
+        """
+        if self.resolvent:
+            u, sv, vh = sla.svd(1j * omega * self.eye - self.T, check_finite=False)
+            ds = float(np.real(1j * (u[:, -1].conj() @ vh[-1].conj())))
+            return -ds / sv[-1] ** 2
         X = self._solve(omega, self.B)
         u, _, vh = sla.svd(self.C @ X, check_finite=False)
         dG = -1j * (self.C @ self._solve(omega, X))
         return float(np.real(u[:, 0].conj() @ dG @ vh[0].conj()))
+
+    def h2(self) -> float:
+        """(trace C P C^H)^1/2 from T P + P T^H + B B^H = 0 in the Schur basis (LAPACK trsyl:
+        the Schur form is already at hand)."""
+        rhs = -(self.B @ self.B.conj().T)
+        P, scale, info = lapack.ztrsyl(self.T, self.T, rhs, trana="N", tranb="C", isgn=1)
+        if info < 0:
+            raise ValueError(f"ztrsyl: argument {-info} is invalid")
+        P = P / scale
+        return float(math.sqrt(max(np.real(np.trace(self.C @ P @ self.C.conj().T)), 0.0)))
 
 
 def _is_identity(M: NDArray) -> bool:
@@ -203,9 +222,10 @@ def hinf_norm(system: EnergySystem, rtol: float = HINF_RTOL) -> tuple[float, flo
     Bruinsma & Steinbuch (1990): start from the best sigma_max at omega = 0 and at the
     frequencies of the least damped eigenvalues; at gamma = (1 + 2 rtol) times the best
     value, the imaginary eigenvalues of the Hamiltonian bound the frequency intervals where
-    sigma_max > gamma; the best midpoint is the next lower bound.  No imaginary eigenvalue
-    (or none whose interval beats gamma) means sigma_max <= gamma everywhere.  The peak is
-    then polished inside the last interval by a root of d sigma_max / d omega.
+    sigma_max > gamma; the local maximum inside the interval of the best midpoint (a root of
+    d sigma_max / d omega) is the next lower bound.  No imaginary eigenvalue (or none whose
+    interval beats gamma) means sigma_max <= gamma everywhere: the lower bound is within
+    2 rtol of the supremum.
     """
     return _hinf(_Frequency(system), system, rtol)
 
@@ -219,8 +239,7 @@ def _hinf(freq: _Frequency, system: EnergySystem, rtol: float) -> tuple[float, f
     values = [freq.sigma(w) for w in starts]
     best = int(np.argmax(values))
     gamma_lb, omega_pk = values[best], float(starts[best])
-    bracket = (omega_pk, omega_pk)
-    iterations = 0
+    iterations, polished = 0, False
     while True:
         iterations += 1
         if iterations > MAX_ITERATIONS:
@@ -235,9 +254,13 @@ def _hinf(freq: _Frequency, system: EnergySystem, rtol: float) -> tuple[float, f
         k = int(np.argmax(sig))
         if sig[k] <= gamma:
             break
-        gamma_lb, omega_pk = float(sig[k]), float(mids[k])
-        bracket = (float(omegas[k]), float(omegas[k + 1]))
-    omega_pk, gamma_lb = _polish(freq, omega_pk, gamma_lb, bracket)
+        # climbing to the local maximum inside the interval first leaves the next
+        # Hamiltonian nothing to find unless another peak is higher: usually the last one
+        omega_pk, gamma_lb = _polish(freq, float(mids[k]), float(sig[k]),
+                                     (float(omegas[k]), float(omegas[k + 1])))
+        polished = True
+    if not polished:  # the start was already within rtol of the supremum
+        omega_pk, gamma_lb = _polish(freq, omega_pk, gamma_lb, (omega_pk, omega_pk))
     return gamma_lb, omega_pk, iterations
 
 
@@ -251,7 +274,7 @@ def _polish(freq: _Frequency, omega: float, value: float, bracket: tuple[float, 
     candidates = [(value, omega)]
     s_lo, s_hi = freq.slope(lo), freq.slope(hi)
     if s_lo > 0 > s_hi:
-        w = brentq(freq.slope, lo, hi, xtol=1e-14 * max(1.0, abs(omega)), rtol=1e-15)
+        w = brentq(freq.slope, lo, hi, xtol=1e-12 * max(1.0, abs(omega)), rtol=1e-12)
         candidates.append((freq.sigma(w), float(w)))
     else:  # a kink (two singular values crossing) or a flat top: search the values
         res = minimize_scalar(lambda w: -freq.sigma(w), bounds=(lo, hi), method="bounded",
@@ -263,9 +286,9 @@ def _polish(freq: _Frequency, omega: float, value: float, bracket: tuple[float, 
 
 def h2_norm(system: EnergySystem) -> float:
     """(trace C P C^H)^1/2, P the controllability Gramian: A P + P A^H + B B^H = 0."""
-    _require_stable(sla.eigvals(system.A, check_finite=False))
-    P = sla.solve_continuous_lyapunov(system.A, -(system.B @ system.B.conj().T))
-    return float(math.sqrt(max(np.real(np.trace(system.C @ P @ system.C.conj().T)), 0.0)))
+    freq = _Frequency(system)
+    _require_stable(freq.eigenvalues)
+    return freq.h2()
 
 
 def sigma_max(system: EnergySystem, omegas: NDArray) -> NDArray[np.float64]:
@@ -278,8 +301,7 @@ def norms(system: EnergySystem) -> Response:
     """H-infinity, omega_peak and H2 of one system."""
     freq = _Frequency(system)
     hinf, omega, iterations = _hinf(freq, system, HINF_RTOL)
-    return Response(hinf, omega, h2_norm(system), float(freq.eigenvalues.real.max()),
-                    iterations)
+    return Response(hinf, omega, freq.h2(), float(freq.eigenvalues.real.max()), iterations)
 
 
 def loop_system(model: PlantModel, system: str, K_complex: NDArray | None = None,
