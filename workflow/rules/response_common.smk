@@ -1,6 +1,12 @@
 # Constants and helpers of the forcing-response rules (workflow/rules/response.smk); the
 # studies' own (SR, MAPS, SCALING, ...) come from studies_common.smk.
 RESPONSE = STUDIES["response"]
+if not RESPONSE["frequency"]["omega_min"] < RESPONSE["frequency"]["omega_max"]:
+    refuse(
+        "studies.response.frequency.omega_min",
+        f"{RESPONSE['frequency']['omega_min']:g} must be smaller than omega_max = "
+        f"{RESPONSE['frequency']['omega_max']:g}",
+    )
 RESPONSE_PROBES = [list(p) for p in probe_points(MAP_ALPHAS, MAP_BETAS, [PAPER_POINT])]
 
 
