@@ -16,8 +16,8 @@ wall) and their output is the energy of the whole plant state, wall velocities i
   energy-norm amplitude by harmonic forcing (Trefethen et al. 1993); ``omega_peak`` the
   frequency of that supremum.  Computed by the Boyd-Balakrishnan / Bruinsma-Steinbuch
   Hamiltonian iteration on the complex system (rigorous: it stops only when the Hamiltonian
-  at (1 + 2 rtol) times the best value found has no imaginary eigenvalue), then polished by
-  a root of d sigma_max / d omega.
+  at (1 + 2 rtol) times the best value found has no imaginary eigenvalue), each lower bound
+  a local maximum found as a root of d sigma_max / d omega.
 - H2 = (trace C P C^H)^1/2 with A P + P A^H + B B^H = 0 (the controllability Gramian): the
   root-mean-square energy response to forcing white in space (energy norm) and time
   (Farrell & Ioannou 1993; Jovanovic & Bamieh 2005).
@@ -48,7 +48,7 @@ from .model import PlantModel
 SYSTEMS = ("ol", "lqr", "lqg")
 GALERKIN_DISCRETISATIONS = ("weak", "galerkin")
 HINF_RTOL = 1e-10  # the Hamiltonian test's relative gap above the best value found
-# |Re lambda| below this times ||H|| counts as imaginary: false positives only cost a
+# |Re lambda| below this times H's spectral radius counts as imaginary: false positives only cost a
 # sigma_max evaluation (the midpoint test rejects them); a missed pair would stop early.
 IMAGINARY_TOL = 1e-8
 MAX_ITERATIONS = 60
