@@ -298,6 +298,8 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
      "cfd.convergence.grids.0.stretching: 1 differs from cfd.grid.stretching = 2"),
     ("cfd.convergence.to_t_end", ["lqr_m5625"],
      "cfd.convergence.to_t_end: 'lqr_m5625' is not one of cfd.runs"),
+    ("studies.response.frequency.omega_min", 100.0,
+     "studies.response.frequency.omega_min: 100 must be smaller than omega_max = 10"),
 ]
 
 
