@@ -5,12 +5,14 @@
 # it changes; N comes from a convergence check (a checkpoint) that the chunk paths carry.
 include: "studies_common.smk"
 include: "min_growth.smk"
+include: "response.smk"
 
 
 rule studies:
     input:
         studies_targets(),
         min_growth_targets(),
+        response_targets(),
 
 
 checkpoint study_map_resolution:

@@ -37,6 +37,10 @@ _LOCATIONS = {
     "study_min_growth_tradeoff": ("min_growth", "tradeoff_figure"),
     "study_unavoidable_rate": ("min_growth", "unavoidable_rate_figure"),
     "study_beyond_lqg": ("min_growth", "beyond_lqg_figure"),
+    "study_response_map": ("response", "response_map_figure"),
+    "study_response_control_map": ("response", "response_control_map_figure"),
+    "study_response_scaling": ("response", "response_scaling_figure"),
+    "study_response_frequency": ("response", "response_frequency_figure"),
 }
 
 
