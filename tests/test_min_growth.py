@@ -55,15 +55,30 @@ def test_a_tampered_certificate_is_refused():
         mg.check_certificate(A, B, cert.K, cert.Q, input_bound=1e-6)
 
 
-def test_gradient_matches_finite_differences():
+def test_modal_gradient_matches_expm_frechet_and_finite_differences():
     A, B = random_system(3)
     K = mg.growth_lmi(A, B).K
-    theta, t, grad = mg.growth_gradient(A, B, K)
+    _, t = mg.growth(A - B @ K)
+    values, (grad,) = mg.modal_epsilon_gradients(A, B, K, [t])
+    value, grad_frechet = mg.epsilon_gradient(A, B, K, t)
+    assert values[0] == pytest.approx(value, rel=1e-10)
+    np.testing.assert_allclose(grad, grad_frechet, rtol=1e-8, atol=1e-10 * np.abs(grad).max())
     rng = np.random.default_rng(0)
     dK = 1e-7 * (rng.standard_normal(K.shape) + 1j * rng.standard_normal(K.shape))
-    plus = mg.growth(A - B @ (K + dK))[0]
-    minus = mg.growth(A - B @ (K - dK))[0]
-    assert (plus - minus) / 2 == pytest.approx(np.real(np.vdot(grad, dK)), rel=1e-3)
+    plus = mg.epsilon_gradient(A, B, K + dK, t)[0]
+    minus = mg.epsilon_gradient(A, B, K - dK, t)[0]
+    assert (plus - minus) / 2 == pytest.approx(np.real(np.vdot(grad, dK)), rel=1e-4)
+
+
+def test_refinement_equalises_the_peaks_of_epsilon():
+    """At the min-growth optimum theta is a minimax: two or more local maxima of epsilon(t)
+    are equal (where BFGS would stall)."""
+    model, regulator, ec = flow_case()
+    K = ec.gain_from_paper(regulator.K_complex)
+    refined = mg.refine_gain(ec.A, ec.B, K, mg.reduction_basis(ec.A - ec.B @ K, ec.B, 6))
+    peaks = sorted(eps for _, eps in mg.local_peaks(ec.A - ec.B @ refined.K))
+    assert refined.theta < refined.theta_start
+    assert len(peaks) >= 2 and peaks[-2] == pytest.approx(peaks[-1], rel=1e-3)
 
 
 def test_refinement_reaches_the_brute_force_optimum_of_a_two_state_system():
@@ -120,20 +135,22 @@ def test_flow_unavoidable_rate_exceeds_the_open_loop_abscissa_and_random_gains()
 
 def test_min_growth_feedback_beats_lqr_on_the_paper_case():
     model, regulator, _ = flow_case()
-    design = mg.min_growth_feedback(model, regulator.K_complex, order=6)
+    design = mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("lq",))
     # the design's theta is the paper's bound of A - B K for its paper-state gain
     assert design.theta == pytest.approx(closed_loop_bound(model, design.gain).theta, rel=1e-7)
     assert design.theta < design.theta_lq * 0.97
     assert design.theta_lq == pytest.approx(closed_loop_bound(model, regulator.K_complex).theta,
                                             rel=1e-9)
     assert design.refined[design.start] == design.theta
+    with pytest.raises(ValueError, match="starts"):
+        mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("nope",))
     assert design.unavoidable_rate > 0
 
 
 def test_min_growth_estimator_is_the_dual_problem():
     model, _, _ = flow_case()
     estimator = lqe(model, 2.0**-6, "tuned-outer")
-    design = mg.min_growth_estimator(model, estimator.L_complex, order=6)
+    design = mg.min_growth_estimator(model, estimator.L_complex, order=6, starts=("lq",))
     all_states = slice(0, model.layout.size)
     theta_error = flow_bound(model, model.estimator_error(design.gain), all_states).theta
     assert design.theta == pytest.approx(theta_error, rel=1e-7)

@@ -25,7 +25,11 @@ STUDY_RULES = {"study_map_resolution", "growth_map_chunk", "control_map_chunk", 
                "response_map_resolution", "response_map_chunk", "response_map",
                "response_control_map", "response_scaling_chunk", "response_scaling",
                "response_frequency", "study_response_map", "study_response_control_map",
-               "study_response_scaling", "study_response_frequency"}
+               "study_response_scaling", "study_response_frequency", "min_growth_design",
+               "min_growth_tradeoff_point", "min_growth_tradeoff", "min_growth_convergence",
+               "unavoidable_rate_map", "min_growth_cfd_run", "min_growth_cfd_member",
+               "beyond_table3", "study_min_growth_tradeoff", "study_unavoidable_rate",
+               "study_beyond_lqg"}
 
 
 def snakemake(work, *args: str, config: str = "config/quick.yaml"):
@@ -49,6 +53,13 @@ def test_studies_write_artefact_csv_and_figure_each(studied):
             assert (studied / f"results/studies/{stem}.{ext}").stat().st_size > 200
         data, attrs = read_h5(studied / f"results/studies/{stem}.h5")
         assert "git_revision" in attrs
+    for stem in ("min_growth_tradeoff", "unavoidable_rate", "beyond_lqg"):
+        for ext in ("png", "pdf"):
+            assert (studied / f"results/studies/{stem}.{ext}").stat().st_size > 200
+    beyond = (studied / "results/studies/beyond_table3.md").read_text()
+    for label in ("MinGrowth.m10000.E_max", "MinGrowthOF.m10000.E_est_max",
+                  "MinGrowthOF.m10000.onset"):
+        assert f"`{label}`" in beyond
     grid, attrs = read_h5(studied / "results/studies/growth_map.h5")
     assert int(attrs["N"]) == int(grid["resolution/N"])  # N from the convergence check
     assert grid["resolution/changes"][-1] <= grid["resolution/tolerance"]
@@ -77,7 +88,8 @@ def test_refining_alpha_runs_only_the_new_rows(studied):
     assert rules.pop("response_map_chunk") == 4  # the open-loop and LQR response maps
     assert set(rules) == {"growth_map", "control_map", "study_growth_map",
                           "study_control_map", "response_map", "response_control_map",
-                          "study_response_map", "study_response_control_map", "studies"}
+                          "study_response_map", "study_response_control_map",
+                          "unavoidable_rate_map", "study_unavoidable_rate", "studies"}
 
 
 def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
@@ -86,7 +98,8 @@ def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
     assert rules["growth_map_chunk"] == rules["control_map_chunk"] == 3
     assert rules["response_map_chunk"] == 6
     assert not {"scaling_chunk", "robustness_chunk", "study_map_resolution",
-                "response_scaling_chunk", "response_frequency"} & set(rules)
+                "response_scaling_chunk", "response_frequency", "min_growth_design",
+                "min_growth_cfd_run", "min_growth_tradeoff_point"} & set(rules)
 
 
 def test_bad_studies_config_is_one_line(studied):
@@ -105,3 +118,4 @@ def test_report_has_the_study_figures_with_their_N(studied):
     assert f"with N = {int(attrs['N'])}" in html
     assert "Off-design robustness" in html
     assert "Forcing-response map, open loop" in html and "Largest singular value" in html
+    assert "Min-growth against LQR" in html and "The growth no state feedback removes" in html

@@ -11,10 +11,12 @@ coordinates x~ = T x (E = ||x~||^2, eq. 19 and 33), where theta(M) = max_t sigma
    gives ||u(t)|| <= mu sqrt(gamma) for unit initial energy.  The certificate is re-checked
    in floating point (:func:`check_certificate`); a failed check raises
    :class:`CertificateError`.
-2. :func:`refine_gain` - direct minimisation of the true theta over K, with the gradient at
-   the maximising time from the Frechet derivative of expm (BFGS, restarted at kinks, as for
-   non-smooth objectives, Lewis & Overton 2013).  A gain may be restricted to K = K_r V^H
-   (``basis`` V): the design of a reduced model, always evaluated on the full one.
+2. :func:`refine_gain` - direct minimisation of the true theta over K: theta is the largest
+   of the local maxima of epsilon(t), and at the optimum several are equal (theta is not
+   differentiable there), so it is solved as the epigraph problem over those peaks (SLSQP in
+   a trust region), with the gradients from the Frechet derivative of expm.  A gain may move
+   in a subspace only, K = K0 + D V^H (``basis`` V): the design of a reduced model, always
+   evaluated on the full one.
 3. :func:`unavoidable_rate` - the largest initial growth rate (1/E) dE/dt over the states
    that the input cannot reach (B^H x = 0): no linear state feedback lowers it.
 
@@ -27,7 +29,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,7 +37,12 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 from scipy.optimize import minimize, minimize_scalar
 
-from .bounds import UnstableSystemError, diachronic_bound, transient_bound
+from .bounds import (
+    EIGENBASIS_CONDITION_LIMIT,
+    UnstableSystemError,
+    diachronic_bound,
+    transient_bound,
+)
 from .energy import energy_factor
 from .model import PlantModel
 
@@ -186,43 +193,10 @@ def growth_lmi(A: NDArray, B: NDArray, input_bound: float | None = None,
 # -- the true theta and its gradient --------------------------------------------------------
 
 
-SCAN_POINTS = 48
-
-
-def growth(M: NDArray, t_guess: float | None = None) -> tuple[float, float]:
-    """theta and t_max of dx/dt = M x in energy coordinates (eq. 21, the paper's search).
-
-    With ``t_guess`` (a previous maximiser) the scan covers [0, 4 t_guess] only, as a
-    refinement step needs; the full search runs where that scan ends still rising.
-    """
-    if t_guess is not None and t_guess > 0:
-        try:
-            bound = transient_bound(M).search(np.linspace(0.0, 4.0 * t_guess, SCAN_POINTS))
-            return bound.theta, bound.t_max
-        except RuntimeError:
-            pass
+def growth(M: NDArray) -> tuple[float, float]:
+    """theta and t_max of dx/dt = M x in energy coordinates (eq. 21, the paper's search)."""
     bound = diachronic_bound(M)
     return bound.theta, bound.t_max
-
-
-def growth_gradient(A: NDArray, B: NDArray, K: NDArray, t_guess: float | None = None
-                    ) -> tuple[float, float, NDArray]:
-    """theta(A - B K), t_max and d theta / dK (as Re<G, dK>) at the maximising time.
-
-    With Phi = e^{M t*} and its top singular triplet (sigma, u, v), d sigma^2 =
-    2 sigma Re(u^H dPhi v) and dPhi = L(M t*, t* dM), L the Frechet derivative of expm, whose
-    adjoint is L((M t*)^H, .); t* moves at first order without changing theta (it maximises).
-    """
-    M = A - B @ K
-    theta, t = growth(M, t_guess)
-    if t == 0.0:  # no growth: theta = 1 at t = 0 is flat in K
-        return theta, t, np.zeros_like(K)
-    Phi = sla.expm(M * t)
-    U, sigma, Vh = np.linalg.svd(Phi)
-    _, adjoint = sla.expm_frechet((M * t).conj().T, np.outer(U[:, 0], Vh[0]),
-                                  compute_expm=True)
-    grad_M = 2.0 * sigma[0] * t * adjoint
-    return theta, t, -(B.conj().T @ grad_M)
 
 
 @dataclass(frozen=True)
@@ -239,57 +213,173 @@ class Refinement:
 
 
 def refine_gain(A: NDArray, B: NDArray, K0: NDArray, basis: NDArray | None = None,
-                max_rounds: int = 8, max_iter: int = 200, rtol: float = 1e-5,
                 time_limit: float = math.inf) -> Refinement:
-    """Minimise theta(A - B K) over K from K0 (BFGS, restarted while it still improves).
+    """Minimise the true theta(A - B K) over K from K0 (:func:`minimax_polish`).
 
     With ``basis`` V (n x r, orthonormal columns) the gain moves as K = K0 + D V^H and only
-    D moves: a reduced design whose theta is always that of the full system.  An unstable
-    trial gain is given an infinite objective so that the line search backs off.  During the
-    search theta is taken on a scan around the last maximiser; the result is the full search.
+    D moves: a reduced design whose theta is always that of the full system.
     """
     A, B, K0 = (np.asarray(M, dtype=complex) for M in (A, B, K0))
     V = np.eye(A.shape[0]) if basis is None else np.asarray(basis)
-    shape = (B.shape[1], V.shape[1])
     start_clock = time.perf_counter()
-    evaluations = 0
-    last_t: list[float | None] = [None]
-
-    def unpack(z: NDArray) -> NDArray:
-        half = z.size // 2
-        return K0 + (z[:half] + 1j * z[half:]).reshape(shape) @ V.conj().T
-
-    def objective(z: NDArray) -> tuple[float, NDArray]:
-        nonlocal evaluations
-        evaluations += 1
-        try:
-            theta, t, grad = growth_gradient(A, B, unpack(z), last_t[0])
-        except UnstableSystemError:
-            return math.inf, np.zeros_like(z)
-        last_t[0] = t
-        g = grad @ V
-        return theta, np.concatenate([g.real.ravel(), g.imag.ravel()])
-
-    z = np.zeros(2 * shape[0] * shape[1])
-    best = theta_start = growth(A - B @ K0)[0]
-    rounds = 0
-    while rounds < max_rounds:
-        rounds += 1
-        result = minimize(objective, z, jac=True, method="BFGS",
-                          options={"maxiter": max_iter, "gtol": 1e-10})
-        try:  # the scan of the search steps may miss a later maximum: the full search decides
-            theta_round = growth(A - B @ unpack(result.x))[0]
-        except UnstableSystemError:
-            theta_round = math.inf
-        improved = theta_round < best * (1.0 - rtol)
-        if theta_round < best:
-            z, best = result.x, theta_round
-        if not improved or time.perf_counter() - start_clock > time_limit:
-            break
-    K = unpack(z)
+    theta_start = growth(A - B @ K0)[0]
+    K, rounds, evaluations = minimax_polish(A, B, K0, V, time_limit=time_limit)
     theta, t_max = growth(A - B @ K)
     return Refinement(K, theta, t_max, theta_start, evaluations, rounds,
                       time.perf_counter() - start_clock)
+
+
+def epsilon_gradient(A: NDArray, B: NDArray, K: NDArray, t: float) -> tuple[float, NDArray]:
+    """epsilon(t) = sigma_max^2(e^{(A - B K) t}) and d epsilon / dK at fixed t (as in
+    :func:`growth_gradient`; at a local maximiser in t the same holds for the peak value)."""
+    M = A - B @ K
+    Phi = sla.expm(M * t)
+    U, sigma, Vh = np.linalg.svd(Phi)
+    _, adjoint = sla.expm_frechet((M * t).conj().T, np.outer(U[:, 0], Vh[0]),
+                                  compute_expm=True)
+    return float(sigma[0] ** 2), -(B.conj().T @ (2.0 * sigma[0] * t * adjoint))
+
+
+def _propagator_divided_differences(lam: NDArray, t: float) -> NDArray:
+    """F_ij = (e^{lam_i t} - e^{lam_j t}) / (lam_i - lam_j), t e^{lam t} on the diagonal:
+    in the eigenbasis the Frechet derivative of e^{M t} in M is E -> F o E (Daleckii-Krein),
+    here by expm1 where the exponents are close (no cancellation)."""
+    e = np.exp(lam * t)
+    d = (lam[:, None] - lam[None, :]) * t
+    close = np.abs(d) < 1.0
+    safe = np.where(close, 1.0, d)
+    phi = np.where(close, np.expm1(np.where(close, d, 0.0)) / np.where(d == 0, 1.0, d), 0.0)
+    phi = np.where(d == 0, 1.0, phi)
+    far = (e[:, None] - e[None, :]) * t / safe
+    return np.where(close, e[None, :] * t * phi, far)
+
+
+def modal_epsilon_gradients(A: NDArray, B: NDArray, K: NDArray, times: Sequence[float],
+                            V: NDArray | None = None) -> tuple[NDArray, list[NDArray]]:
+    """epsilon(t_j) and d epsilon(t_j) / dD for K + D V^H at several times from one
+    eigen-decomposition of M = A - B K (the same numbers as :func:`epsilon_gradient`, at
+    O(n^2) per time beyond the propagator and its top singular pair).
+
+    With Phi v = sigma u, a = Psi^H u, b = Psi^-1 v and C_ij = conj(a_i) F_ij b_j,
+    d sigma = Re tr(Psi C^T Psi^-1 dM) and dM = -B dK.
+    """
+    M = A - B @ K
+    lam, Psi = np.linalg.eig(M)
+    if np.linalg.cond(Psi) > EIGENBASIS_CONDITION_LIMIT:  # nearly defective: expm's route
+        pairs = [epsilon_gradient(A, B, K, t) for t in times]
+        return (np.array([v for v, _ in pairs]),
+                [g if V is None else g @ V for _, g in pairs])
+    Psi_inv = np.linalg.solve(Psi, np.eye(len(Psi)))
+    Psi_inv_B = Psi_inv @ B
+    values, grads = [], []
+    for t in times:
+        Phi = (Psi * np.exp(lam * t)) @ Psi_inv
+        U, sigma, Vh = np.linalg.svd(Phi)
+        a, b = Psi.conj().T @ U[:, 0], Psi_inv @ Vh[0].conj()
+        C = a.conj()[:, None] * _propagator_divided_differences(lam, t) * b[None, :]
+        HB = Psi @ (C.T @ Psi_inv_B)  # H B with d sigma = Re tr(H dM)
+        grad_K = -2.0 * sigma[0] * HB.conj().T
+        values.append(float(sigma[0] ** 2))
+        grads.append(grad_K if V is None else grad_K @ V)
+    return np.array(values), grads
+
+
+def _parabolic_peak(epsilon: Callable, t: float, width: float = 0.02) -> float:
+    """One parabolic step to the maximum of epsilon near t (through t, t +- width t): the
+    peak value is insensitive to the time at first order, so one step tracks a moving peak."""
+    h = width * t
+    left, centre, right = epsilon(np.array([t - h, t, t + h]))
+    curvature = left - 2 * centre + right
+    if not curvature < 0:
+        return t
+    return float(t + np.clip(0.5 * h * (left - right) / curvature, -h, h))
+
+
+PEAK_FRACTION = 0.5  # local maxima of epsilon(t) above this fraction of theta are tracked
+
+
+def local_peaks(M: NDArray, fraction: float = PEAK_FRACTION) -> list[tuple[float, float]]:
+    """(t, epsilon) of every local maximum of epsilon(t) above ``fraction`` theta, from the
+    bound search's own scan refined by golden section (:meth:`TransientBound.search`)."""
+    bound = transient_bound(M)
+    theta = bound.search().theta
+    t_scan, eps = bound._scan(bound.horizon(), bound.numerical_abscissa)
+    peaks = []
+    for i in np.flatnonzero((eps[1:-1] >= eps[:-2]) & (eps[1:-1] >= eps[2:])) + 1:
+        if eps[i] >= fraction * theta:
+            peaks.append(bound._golden(t_scan[i - 1], t_scan[i], t_scan[i + 1], eps[i]))
+    return peaks or [(bound.t_max, theta)]
+
+
+def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: int = 20,
+                   max_rounds: int = 16, step: float = 0.05,
+                   time_limit: float = math.inf) -> tuple[NDArray, int, int]:
+    """min_K max_j epsilon(t_j(K); K) over the tracked local maxima t_j of epsilon(t), as the
+    epigraph problem min s s.t. epsilon_j / theta_0 <= s (SLSQP): at the minimiser two or
+    more peaks of epsilon(t) are equal and theta is not differentiable there, where BFGS
+    stalls.  Each peak time is re-maximised near its last value at every step; the full
+    search checks every round and adds the peaks it finds.  K = K0 + D V^H as in
+    :func:`refine_gain`.  Each round is a trust region: D stays in a box of relative size
+    ``step`` about the best gain so far; the box halves after a round that does not improve
+    theta and grows after one that does.
+    """
+    shape = (B.shape[1], V.shape[1])
+    half = shape[0] * shape[1]
+    best_K, best = K0, growth(A - B @ K0)[0]
+    start_clock = time.perf_counter()
+    evaluations = rounds = 0
+    for rounds in range(1, max_rounds + 1):  # noqa: B007 (the count is returned)
+        if step < 1e-4 or time.perf_counter() - start_clock > time_limit:
+            break
+        K_start, scale = best_K, best
+        box = step * np.linalg.norm(K_start, 2) / math.sqrt(2 * half)
+        times = [t for t, _ in local_peaks(A - B @ K_start)]
+        cache: dict[bytes, tuple[NDArray, NDArray]] = {}
+
+        def gain(x: NDArray, K_start=K_start) -> NDArray:
+            return K_start + (x[:half] + 1j * x[half:2 * half]).reshape(shape) @ V.conj().T
+
+        def peaks_at(x: NDArray, times=times, cache=cache, gain=gain, scale=scale
+                     ) -> tuple[NDArray, NDArray]:
+            nonlocal evaluations
+            key = x[:-1].tobytes()
+            if key not in cache:
+                evaluations += 1
+                K = gain(x)
+                try:
+                    bound = transient_bound(A - B @ K)
+                except UnstableSystemError:
+                    cache[key] = (np.full(len(times), 1e3), np.zeros((len(times), 2 * half)))
+                    return cache[key]
+                for j, t in enumerate(times):
+                    times[j] = _parabolic_peak(bound.epsilon, t)
+                values, grads = modal_epsilon_gradients(A, B, K, times, V)
+                flat = [np.concatenate([g.real.ravel(), g.imag.ravel()]) for g in grads]
+                cache[key] = (values / scale, np.array(flat) / scale)
+            return cache[key]
+
+        ones = np.ones((len(times), 1))
+        objective = np.zeros(2 * half + 1)
+        objective[-1] = 1.0
+        constraint = {"type": "ineq",
+                      "fun": lambda x, peaks_at=peaks_at: x[-1] - peaks_at(x)[0],
+                      "jac": lambda x, peaks_at=peaks_at, ones=ones:
+                          np.hstack([-peaks_at(x)[1], ones])}
+        x0 = np.zeros(2 * half + 1)
+        x0[-1] = 1.0
+        bounds = [(-box, box)] * (2 * half) + [(0.0, 2.0)]
+        result = minimize(lambda x: x[-1], x0, jac=lambda x, g=objective: g, method="SLSQP",
+                          bounds=bounds, constraints=[constraint],
+                          options={"maxiter": max_iter, "ftol": 1e-9})
+        try:
+            theta = growth(A - B @ gain(result.x))[0]
+        except UnstableSystemError:
+            theta = math.inf
+        if theta < best * (1 - 1e-7):
+            best, best_K, step = theta, gain(result.x), 1.5 * step
+        else:
+            step *= 0.5
+    return best_K, rounds, evaluations
 
 
 # -- the input a gain needs -----------------------------------------------------------------
@@ -424,32 +514,41 @@ class GrowthDesign:
     seconds: float
 
 
+START_GAINS = ("lq", "lmi")
+
+
 def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: float | None,
-            time_limit: float) -> tuple[dict, NDArray, GrowthCertificate | None, str]:
-    """Refine from the LQ gain and from the reduced LMI gain; keep the lower theta."""
+            time_limit: float, starts: Sequence[str] = START_GAINS
+            ) -> tuple[dict, NDArray, GrowthCertificate | None, str]:
+    """Refine from the LQ gain and from the reduced LMI gain (those in ``starts``); the
+    caller keeps the lower theta."""
+    if not set(starts) <= set(START_GAINS) or not starts:
+        raise ValueError(f"starts must be some of {START_GAINS}, got {tuple(starts)!r}")
     n = A.shape[0]
     order = min(int(order), n)
     M_lq = A - B @ K_lq
     basis = reduction_basis(M_lq, B, order)
     certificate, status = None, "not run"
-    starts = {"lq": K_lq}
+    gains = {"lq": K_lq}
     try:
         certificate = reduced_lmi(A, B, basis, input_bound)
         status = certificate.status
-        starts["lmi"] = certificate.K
+        gains["lmi"] = certificate.K
     except (SynthesisError, CertificateError) as err:
         status = f"failed: {err}"
     refined = {name: refine_gain(A, B, K0, basis=basis, time_limit=time_limit)
-               for name, K0 in starts.items()
-               if np.all(np.linalg.eigvals(A - B @ K0).real < 0)}
+               for name, K0 in gains.items()
+               if name in starts and np.all(np.linalg.eigvals(A - B @ K0).real < 0)}
     return refined, basis, certificate, status
 
 
 def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
                    input_bound: float | None, time_limit: float,
-                   to_paper: Callable[[NDArray], NDArray]) -> GrowthDesign:
+                   to_paper: Callable[[NDArray], NDArray],
+                   starts: Sequence[str] = START_GAINS) -> GrowthDesign:
     start_clock = time.perf_counter()
-    refined, basis, certificate, status = _design(A, B, K_lq, order, input_bound, time_limit)
+    refined, basis, certificate, status = _design(A, B, K_lq, order, input_bound, time_limit,
+                                                  starts)
     start = min(refined, key=lambda name: refined[name].theta)
     best = refined[start]
     theta_lq, _ = growth(A - B @ K_lq)
@@ -471,18 +570,19 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
 
 
 def min_growth_feedback(model: PlantModel, K_lqr: NDArray, order: int = DEFAULT_ORDER,
-                        input_bound: float | None = None, time_limit: float = math.inf
-                        ) -> GrowthDesign:
-    """Min-growth state feedback for the rate plant (eq. 5), from the LQR gain ``K_lqr``
-    (complex paper states, ``Regulator.K_complex``) and from the reduced LMI gain."""
+                        input_bound: float | None = None, time_limit: float = math.inf,
+                        starts: Sequence[str] = START_GAINS) -> GrowthDesign:
+    """Min-growth state feedback for the rate plant (eq. 5), refined from the LQR gain
+    ``K_lqr`` (complex paper states, ``Regulator.K_complex``) and from the reduced LMI gain
+    (``starts``); ``time_limit`` (seconds) caps each refinement."""
     ec = EnergyCoordinates.of(model)
     return _growth_design(ec.A, ec.B, ec.gain_from_paper(K_lqr), order, input_bound,
-                          time_limit, ec.gain_to_paper)
+                          time_limit, ec.gain_to_paper, starts)
 
 
 def min_growth_estimator(model: PlantModel, L_lqe: NDArray, order: int = DEFAULT_ORDER,
-                         input_bound: float | None = None, time_limit: float = math.inf
-                         ) -> GrowthDesign:
+                         input_bound: float | None = None, time_limit: float = math.inf,
+                         starts: Sequence[str] = START_GAINS) -> GrowthDesign:
     """Min-growth estimator: theta_Error of A - L C minimised as the dual feedback problem
     (A^H, C^H) with gain L^H, from the LQE gain ``L_lqe`` (``Estimator.L_complex``).
 
@@ -495,4 +595,5 @@ def min_growth_estimator(model: PlantModel, L_lqe: NDArray, order: int = DEFAULT
     def to_paper(K: NDArray) -> NDArray:
         return ec.estimator_to_paper(K.conj().T)
 
-    return _growth_design(A_dual, B_dual, K_dual, order, input_bound, time_limit, to_paper)
+    return _growth_design(A_dual, B_dual, K_dual, order, input_bound, time_limit, to_paper,
+                          starts)
