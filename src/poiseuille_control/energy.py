@@ -51,6 +51,17 @@ def energy_factor(model: PlantModel, basis: str = "paper") -> NDArray[np.float64
     )
 
 
+def energy_basis(model: PlantModel) -> NDArray[np.float64]:
+    """T upper triangular with S = U T (QR of the internal energy factor): x~ = T x_internal
+    has E = ||x~||^2 (the coordinates of eq. 33, with Q^1/2 = T).
+
+    The interior (fluid) states come first in the internal layout, so the leading block of
+    T is the same factor for the interior states alone (walls at rest).
+    """
+    _, T = np.linalg.qr(energy_factor(model, "internal"))
+    return T
+
+
 def energy_matrix(model: PlantModel, basis: str = "paper") -> NDArray[np.float64]:
     """Q of eq. 19 for the complex state: E = x^H Q x (real symmetric, positive definite)."""
     S = energy_factor(model, basis)

@@ -43,7 +43,7 @@ from .bounds import (
     diachronic_bound,
     transient_bound,
 )
-from .energy import energy_factor
+from .energy import energy_basis
 from .model import PlantModel
 
 LMI_RESIDUAL_MAX = 1e-6  # max eigenvalue of a checked LMI, relative to its matrices' scale
@@ -80,7 +80,7 @@ class EnergyCoordinates:
 
     @classmethod
     def of(cls, model: PlantModel) -> EnergyCoordinates:
-        _, T = np.linalg.qr(energy_factor(model, "internal"))
+        T = energy_basis(model)
         T_inv = sla.solve_triangular(T, np.eye(len(T)))
         return cls(T, T_inv, T @ model.A_internal @ T_inv, T @ model.B_internal,
                    model.C_internal @ T_inv, model)

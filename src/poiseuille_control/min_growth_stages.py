@@ -13,7 +13,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.linalg as sla
 
 from .artefacts import load_model, read_h5, write_h5
 from .atomic import write_text
@@ -33,6 +32,7 @@ from .min_growth import (
     unavoidable_rate,
 )
 from .model import FlowParameters, PlantModel, build_model
+from .response import EnergySystem, h2_norm
 from .synthesis import lqr
 from .tables import to_csv
 
@@ -51,13 +51,12 @@ def _design_attrs(prefix: str, design: GrowthDesign) -> dict:
 
 
 def noise_amplification(model: PlantModel, L_complex: np.ndarray) -> float:
-    """H2 norm from white measurement noise to the estimation error in the energy norm:
-    de/dt = (A - L C) e - L n, ||.||_2^2 = trace X, (A - LC) X + X (A - LC)^H + L L^H = 0."""
+    """H2 norm from white measurement noise to the estimation error in the energy norm
+    (docs/response.md): de/dt = (A - L C) e - L n, output e."""
     ec = EnergyCoordinates.of(model)
     L = ec.estimator_from_paper(L_complex)
-    M = ec.A - L @ ec.C
-    X = sla.solve_continuous_lyapunov(M, -L @ L.conj().T)
-    return float(math.sqrt(max(np.trace(X).real, 0.0)))
+    eye = np.eye(len(ec.A), dtype=complex)
+    return h2_norm(EnergySystem(ec.A - L @ ec.C, -L, eye))
 
 
 def compensator_summary(model: PlantModel, K: np.ndarray, L: np.ndarray, dt: float,

@@ -41,7 +41,7 @@ from scipy.linalg import lapack
 from scipy.optimize import brentq, minimize_scalar
 
 from .bounds import UnstableSystemError
-from .energy import energy_factor
+from .energy import energy_basis
 from .linsim import separated_loop_matrix
 from .model import PlantModel
 
@@ -81,16 +81,6 @@ def _require_galerkin(model: PlantModel) -> None:
             f"forcing response needs an energy-Galerkin discretisation "
             f"{GALERKIN_DISCRETISATIONS}, got {model.discretisation!r}"
         )
-
-
-def energy_basis(model: PlantModel) -> NDArray:
-    """R_S upper triangular with S = U R_S (QR of the internal energy factor): z = R_S x.
-
-    The interior (fluid) states come first in the internal layout, so the leading block of
-    R_S is the same factor for the interior states alone (walls at rest).
-    """
-    _, R = np.linalg.qr(energy_factor(model, "internal"))
-    return R
 
 
 def _similar(R: NDArray, A: NDArray) -> NDArray:

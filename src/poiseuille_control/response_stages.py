@@ -171,14 +171,20 @@ def response_frequency_stage(output: str, csv: str, alpha: float, beta: float,
                              reynolds: float, N: int, r: float, s: float, process_noise: str,
                              outputs: str, shear_stress: bool, omega_min: float,
                              omega_max: float, num: int,
-                             discretisation: str = DISCRETISATIONS[0]) -> None:
+                             discretisation: str = DISCRETISATIONS[0],
+                             min_growth: str | None = None) -> None:
     """sigma_max(omega) of the open loop, LQR and LQG at one point, both signs of omega on
-    a logarithmic grid of |omega|, with each loop's H-infinity, omega_peak and H2."""
+    a logarithmic grid of |omega|, with each loop's H-infinity, omega_peak and H2; with the
+    ``min_growth`` design artefact (its N must be N) also the min-growth loops."""
     model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)),
                         outputs, shear_stress=bool(shear_stress), discretisation=discretisation)
     magnitudes = np.geomspace(float(omega_min), float(omega_max), int(num))
     omegas = np.concatenate([-magnitudes[::-1], [0.0], magnitudes])
-    curves = frequency_responses(model, omegas, r, s, process_noise)
+    gains = None
+    if min_growth is not None:
+        design = read_h5(min_growth)[0]
+        gains = {"K": design["K_complex"], "L": design["L_complex"]}
+    curves = frequency_responses(model, omegas, r, s, process_noise, gains)
     datasets = {"omega": omegas}
     summary = {}
     for system, c in curves.items():

@@ -194,18 +194,24 @@ def response_optimum(system: str, reynolds: float, alphas: Sequence[float],
 
 
 def frequency_responses(model: PlantModel, omegas: NDArray, r: float, s: float,
-                        process_noise: str) -> dict[str, dict]:
+                        process_noise: str, min_growth: dict | None = None
+                        ) -> dict[str, dict]:
     """sigma_max(omega) and the norms of the open loop, LQR and LQG of ``model`` (its outputs
-    are the LQG's measurements); min-growth control is not part of the package."""
+    are the LQG's measurements), and with ``min_growth`` ({'K': K, 'L': L} of the min-growth
+    design, docs/min_growth.md) of the min-growth state feedback and compensator."""
     K = lqr(model, float(r)).K_complex
     L = lqe(model, float(s), process_noise_kind=process_noise).L_complex
+    loops = {system: (system, K, L) for system in ("ol", "lqr", "lqg")}
+    if min_growth is not None:
+        loops["mingrowth"] = ("lqr", min_growth["K"], None)
+        loops["mingrowth_of"] = ("lqg", min_growth["K"], min_growth["L"])
     out = {}
-    for system in ("ol", "lqr", "lqg"):
-        energy_system = loop_system(model, system, K, L)
+    for name, (system, K_loop, L_loop) in loops.items():
+        energy_system = loop_system(model, system, K_loop, L_loop)
         result = norms(energy_system)
-        out[system] = {"sigma_max": sigma_max(energy_system, omegas), "hinf": result.hinf,
-                       "omega_peak": result.omega_peak, "h2": result.h2,
-                       "abscissa": result.abscissa}
-        log.info("%s: H-infinity = %.10g at omega = %.6g, H2 = %.10g", system, result.hinf,
+        out[name] = {"sigma_max": sigma_max(energy_system, omegas), "hinf": result.hinf,
+                     "omega_peak": result.omega_peak, "h2": result.h2,
+                     "abscissa": result.abscissa}
+        log.info("%s: H-infinity = %.10g at omega = %.6g, H2 = %.10g", name, result.hinf,
                  result.omega_peak, result.h2)
     return out

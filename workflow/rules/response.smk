@@ -154,6 +154,8 @@ rule response_scaling:
 
 
 rule response_frequency:
+    input:
+        min_growth=f"{SR}/min_growth/design_N{config['N']['production']}.h5",
     output:
         output=f"{SR}/response_frequency.h5",
         csv=report(

@@ -11,8 +11,9 @@ from matplotlib.ticker import NullFormatter
 from .common import plt, save
 from .studies import OK, _log_contours, _mark_points
 
-LOOP_NAMES = {"ol": "open loop", "lqr": "LQR", "lqg": "LQG"}
-LOOP_STYLES = {"ol": "C0", "lqr": "C1", "lqg": "C2"}
+LOOP_NAMES = {"ol": "open loop", "lqr": "LQR", "lqg": "LQG", "mingrowth": "min-growth K",
+              "mingrowth_of": "min-growth K and L"}
+LOOP_STYLES = {"ol": "C0", "lqr": "C1", "lqg": "C2", "mingrowth": "C3", "mingrowth_of": "C4"}
 
 
 def _mark_maximum(ax, d: dict) -> None:
@@ -100,7 +101,7 @@ def response_frequency_figure(data: dict, stem) -> None:
                  f"({float(a['alpha']):g}, {float(a['beta']):g}, {float(a['reynolds']):g}), "
                  f"N = {int(a['N'])}, r = {float(a['r']):g}, s = {float(a['s']):g}",
                  fontsize=9)
-    for system in ("ol", "lqr", "lqg"):
+    for system in LOOP_NAMES:
         if f"{system}/sigma_max" not in d:
             continue
         sigma, color = np.asarray(d[f"{system}/sigma_max"]), LOOP_STYLES[system]
