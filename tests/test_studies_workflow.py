@@ -80,13 +80,6 @@ def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
     assert not {"scaling_chunk", "robustness_chunk", "study_map_resolution"} & set(rules)
 
 
-def test_bad_studies_config_is_one_line(studied):
-    config = with_config(studied, lambda c: c["studies"]["maps"]["alpha"].update(num=0))
-    result = snakemake(studied, "studies", "-n", config=config)
-    assert result.returncode != 0
-    assert "config error: studies.maps.alpha.num" in result.stderr
-
-
 def test_report_has_the_study_figures_with_their_N(studied):
     result = snakemake(studied, "studies", "--report", "results/studies/report.html")
     assert result.returncode == 0, result.stderr[-3000:]

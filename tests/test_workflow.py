@@ -254,61 +254,17 @@ def test_single_target_builds_only_what_table1_needs(tmp_path):
                           "linsim_lqr", "table1"}
 
 
-def setting(key: str, value):
-    """A config change: set the dotted ``key`` (list items by index) to ``value``."""
-    *parents, last = [int(k) if k.isdigit() else k for k in key.split(".")]
-
-    def change(cfg):
-        for k in parents:
-            cfg = cfg[k]
-        cfg[last] = value
-
-    return change
-
-
-BAD_CONFIGS = [  # (key, value, what the one line must say)
-    ("lqr.weight", 1.0, "lqr: Additional properties"),
-    ("N.production", 4, "N.production: 4 is less than"),
-    ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
-    ("published", "../elsewhere/published.yaml",
-     "published: '../elsewhere/published.yaml' lies outside the checkout"),
-    ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
-    # issue 9 item 3: values the schema accepts but that make nonsense
-    ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
-    ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
-    ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
-    ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
-    ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
-    ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
-    ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
-    ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
-    ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
-    ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
-    ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
-    ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
-                                "intervals cfd.dt * cfd.sample_every = 1"),
-    # issue 11: the convergence studies
-    ("cfd.convergence.dt.1", 0.5, "cfd.convergence.dt.1: 0.5 equals cfd.dt"),
-    ("cfd.convergence.dt.1", 0.7, "cfd.convergence.dt.1: 150 = cfd.table_window is not a "
-                                  "whole number of its sample intervals 0.7"),
-    ("cfd.convergence.dt", [0.25], "cfd.convergence.dt: [0.25] is too short"),
-    ("cfd.convergence.grids.1.ny", 24,
-     "cfd.convergence.grids.1: 24 x 12 has as many cells as cfd.grid or the other member"),
-    ("cfd.convergence.grids.0.stretching", 1.0,
-     "cfd.convergence.grids.0.stretching: 1 differs from cfd.grid.stretching = 2"),
-    ("cfd.convergence.to_t_end", ["lqr_m5625"],
-     "cfd.convergence.to_t_end: 'lqr_m5625' is not one of cfd.runs"),
-]
-
-
-@pytest.mark.parametrize("key,value,needle", BAD_CONFIGS,
-                         ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
-def test_bad_config_stops_with_one_line(tmp_path, key, value, needle):
+def test_a_bad_config_stops_the_dry_run_and_the_run_alike_with_one_line(tmp_path):
+    """The wiring of config_checks (tested directly in test_config_checks): the same line in
+    ``-n`` as in the real run, before any job, naming the key."""
     work = copy_workflow(tmp_path)
-    result = snakemake(work, "-n", config=with_config(work, setting(key, value)))
-    assert result.returncode != 0
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("config error: ") and needle in lines[0], (
-        result.stderr
-    )
+    config = with_config(work, lambda c: c["cfd"]["runs"].update(lqr=[2, 10000]))
+    for args in (["-n"], []):
+        result = snakemake(work, *args, config=config)
+        assert result.returncode != 0
+        # the real run has Snakemake's own "Config file ... is extended" line before ours
+        assert result.stderr.strip().splitlines()[-1:] == [
+            "config error: cfd.runs.lqr: [2, 10000] lacks 1, the run of Table 3's LQR row "
+            "at 1 E_0"], result.stderr
+        assert "Traceback" not in result.stderr
     assert [p.name for p in (work / "results").iterdir()] == ["README.md"]

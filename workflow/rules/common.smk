@@ -1,148 +1,20 @@
 # Configuration checks and path helpers shared by every rule.
-import math
 import sys
 from pathlib import Path
 
-import jsonschema
 import yaml
-from snakemake.utils import validate
+from poiseuille_control.config_checks import ConfigError, check_config, study_sample_every
 from poiseuille_control.plots import PAPER_FIGURES
 from poiseuille_control.runnames import run_name, study_input
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
-
-def refuse(key: str, message: str) -> None:
-    """Stop before any job with one line naming the bad key."""
-    print(f"config error: {key}: {message}", file=sys.stderr)
+# The same checks in the dry run as in the real run, before any job (config_checks).
+try:
+    check_config(config, workflow.basedir)
+except ConfigError as err:
+    print(f"config error: {err}", file=sys.stderr)
     sys.exit(1)
-
-
-def check_config(cfg: dict) -> None:
-    """Stop before any job with one line naming the first bad key or value."""
-    check_finite(cfg)
-    schema = yaml.safe_load(SCHEMA.read_text())
-    errors = sorted(
-        jsonschema.Draft202012Validator(schema).iter_errors(cfg),
-        key=lambda e: [str(p) for p in e.absolute_path],
-    )
-    if errors:
-        err = errors[0]
-        refuse(".".join(str(p) for p in err.absolute_path) or "<top level>", err.message)
-    validate(cfg, str(SCHEMA))
-    check_published(cfg["published"])
-    check_times(cfg)
-
-
-def check_finite(value, key: str = "") -> None:
-    """YAML's .nan and .inf are numbers to the schema; refuse them here, naming the key."""
-    if isinstance(value, float) and not math.isfinite(value):
-        refuse(key, f"{value} is not a finite number")
-    if isinstance(value, dict):
-        items = value.items()
-    elif isinstance(value, list):
-        items = enumerate(value)
-    else:
-        return
-    for name, item in items:
-        check_finite(item, f"{key}.{name}" if key else str(name))
-
-
-def check_published(path: str) -> None:
-    """A clone must run with nothing beside it (issue 10): inputs live in the checkout."""
-    root = Path(workflow.basedir).resolve()
-    if not Path(path).resolve().is_relative_to(root):
-        refuse("published", f"{path!r} lies outside the checkout {root}")
-    if not Path(path).is_file():
-        refuse("published", f"{path!r} does not exist")
-
-
-def whole_multiple(a: float, b: float) -> bool:
-    """a is a whole number (>= 1) of b."""
-    n = a / b
-    return round(n) >= 1 and abs(n - round(n)) <= 1e-9 * n
-
-
-def check_times(cfg: dict) -> None:
-    """Cross-field checks the schema cannot express (issue 9 item 3).
-
-    Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
-    Table 3 takes its maxima over, so no table compares a truncated run with a full one.
-    The convergence studies (issue 11) run to the window (or to cfd.t_end): each member's
-    samples reach the window exactly, and its grid is another member of cfd.grid's family.
-    """
-    linsim, cfd = cfg["linsim"], cfg["cfd"]
-    window = cfd["table_window"]
-    conv_dts = [(f"cfd.convergence.dt.{i}", dt) for i, dt in enumerate(cfd["convergence"]["dt"])]
-    runs = (
-        ("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
-        ("linsim.dt", linsim["dt"], "linsim.t_end_lqr", linsim["t_end_lqr"]),
-        ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
-        ("cfd.dt", cfd["dt"], "cfd.table_window", window),
-    )
-    for dt_key, dt, end_key, t_end in runs:
-        if not dt < t_end:
-            refuse(dt_key, f"{dt:g} must be smaller than {end_key} = {t_end:g}")
-        if not whole_multiple(t_end, dt):
-            refuse(end_key, f"{t_end:g} is not a whole number of time steps {dt_key} = {dt:g}")
-    if linsim["t_end_lqr"] < linsim["t_end"]:
-        refuse(
-            "linsim.t_end_lqr",
-            f"{linsim['t_end_lqr']:g} is shorter than linsim.t_end = "
-            f"{linsim['t_end']:g} (it lengthens the LQR runs only)",
-        )
-    if cfd["t_end"] < window:
-        refuse(
-            "cfd.t_end",
-            f"{cfd['t_end']:g} is shorter than cfd.table_window = {window:g} "
-            "(the tables take maxima over t < table_window)",
-        )
-    interval = cfd["dt"] * cfd["sample_every"]
-    if not whole_multiple(window, interval):
-        refuse(
-            "cfd.table_window",
-            f"{window:g} is not a whole number of sample intervals "
-            f"cfd.dt * cfd.sample_every = {interval:g}",
-        )
-    for key, dt in conv_dts:
-        if dt == cfd["dt"]:
-            refuse(key, f"{dt:g} equals cfd.dt (the production run is the study's third member)")
-        member_interval = dt * study_sample_every(cfd, dt)
-        if not whole_multiple(window, member_interval):
-            refuse(
-                key,
-                f"{window:g} = cfd.table_window is not a whole number of its sample "
-                f"intervals {member_interval:g}",
-            )
-    grid, levels = cfd["grid"], cfd["convergence"]["grids"]
-    cells = [grid["ny"] * grid["nz"]]
-    for i, g in enumerate(levels):
-        if g["ny"] * g["nz"] in cells:
-            refuse(
-                f"cfd.convergence.grids.{i}",
-                f"{g['ny']} x {g['nz']} has as many cells as cfd.grid or the other member "
-                "(a study needs three resolutions)",
-            )
-        cells.append(g["ny"] * g["nz"])
-        if g["stretching"] != grid["stretching"]:
-            refuse(
-                f"cfd.convergence.grids.{i}.stretching",
-                f"{g['stretching']:g} differs from cfd.grid.stretching = "
-                f"{grid['stretching']:g} (the study refines one family of grids)",
-            )
-    names = [run_name(system, m) for system, multiples in cfd["runs"].items() for m in multiples]
-    for name in cfd["convergence"].get("to_t_end", []):
-        if name not in names:
-            refuse("cfd.convergence.to_t_end", f"{name!r} is not one of cfd.runs ({names})")
-
-
-def study_sample_every(cfd: dict, dt: float) -> int:
-    """Steps between the samples of a study member at ``dt``: the production run's sample
-    interval where dt divides it, else every step."""
-    return max(1, round(cfd["dt"] * cfd["sample_every"] / dt))
-
-
-check_config(config)
 
 _SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
 NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]

@@ -1,0 +1,192 @@
+"""Checks of the workflow configuration, run once before any job (workflow/rules/common.smk).
+
+The schema (config/schema.yaml) checks each value on its own; the checks here relate values to
+each other and to the paper's tables, so that a configuration that would fail late (after
+hours of CFD, or in a figure) is refused at start with one line naming the key.  The dry run
+(``snakemake -n``) runs the same checks as the real run.
+
+Kept free of heavy imports (no numpy): the workflow runs this on every start.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from .runnames import SYSTEM_KEYS, run_name
+
+SCHEMA = "config/schema.yaml"
+STUDY_AXES = ("maps.alpha", "maps.beta", "scaling.alpha", "scaling.beta", "robustness.reynolds")
+
+
+class ConfigError(ValueError):
+    """A configuration the workflow refuses; ``str()`` is one line, the key first."""
+
+    def __init__(self, key: str, message: str):
+        self.key, self.message = key, message
+        super().__init__(f"{key}: {message}")
+
+
+def check_config(cfg: Mapping[str, Any], root: str | Path) -> None:
+    """Every check, in order; raises :class:`ConfigError` for the first bad key.
+
+    ``root`` is the checkout (the folder of config/schema.yaml); relative paths in the
+    configuration (``published``) are taken from the working directory, as Snakemake does.
+    """
+    root = Path(root)
+    check_finite(cfg)
+    check_schema(cfg, yaml.safe_load((root / SCHEMA).read_text()))
+    published = check_published(cfg["published"], root)
+    check_table_runs(cfg["cfd"]["runs"], published)
+    check_times(cfg)
+    check_studies(cfg["studies"])
+
+
+def check_finite(value: Any, key: str = "") -> None:
+    """YAML's .nan and .inf are numbers to the schema; refuse them here, naming the key."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(key, f"{value} is not a finite number")
+    if isinstance(value, Mapping):
+        items = value.items()
+    elif isinstance(value, list):
+        items = enumerate(value)
+    else:
+        return
+    for name, item in items:
+        check_finite(item, f"{key}.{name}" if key else str(name))
+
+
+def check_schema(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
+    """The first schema violation (in key order), as one line naming its key."""
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(cfg),
+        key=lambda e: [str(p) for p in e.absolute_path],
+    )
+    if errors:
+        err = errors[0]
+        raise ConfigError(".".join(str(p) for p in err.absolute_path) or "<top level>",
+                          err.message)
+
+
+def check_published(path: str, root: Path) -> dict:
+    """The paper's numbers: a file inside the checkout, so a clone runs with nothing beside
+    it.  Returns its contents."""
+    root = root.resolve()
+    if not Path(path).resolve().is_relative_to(root):
+        raise ConfigError("published", f"{path!r} lies outside the checkout {root}")
+    if not Path(path).is_file():
+        raise ConfigError("published", f"{path!r} does not exist")
+    return yaml.safe_load(Path(path).read_text())
+
+
+def whole_multiple(a: float, b: float) -> bool:
+    """a is a whole number (>= 1) of b."""
+    n = a / b
+    return round(n) >= 1 and abs(n - round(n)) <= 1e-9 * n
+
+
+def study_sample_every(cfd: Mapping[str, Any], dt: float) -> int:
+    """Steps between the samples of a study member at ``dt``: the production run's sample
+    interval where dt divides it, else every step."""
+    return max(1, round(cfd["dt"] * cfd["sample_every"] / dt))
+
+
+def check_times(cfg: Mapping[str, Any]) -> None:
+    """Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
+    Table 3 takes its maxima over, so no table compares a truncated run with a full one.
+    The convergence studies run to the window (or to cfd.t_end): each member's samples reach
+    the window exactly, and its grid is another member of cfd.grid's family.
+    """
+    linsim, cfd = cfg["linsim"], cfg["cfd"]
+    window = cfd["table_window"]
+    runs = (
+        ("linsim.dt", linsim["dt"], "linsim.t_end", linsim["t_end"]),
+        ("linsim.dt", linsim["dt"], "linsim.t_end_lqr", linsim["t_end_lqr"]),
+        ("cfd.dt", cfd["dt"], "cfd.t_end", cfd["t_end"]),
+        ("cfd.dt", cfd["dt"], "cfd.table_window", window),
+    )
+    for dt_key, dt, end_key, t_end in runs:
+        if not dt < t_end:
+            raise ConfigError(dt_key, f"{dt:g} must be smaller than {end_key} = {t_end:g}")
+        if not whole_multiple(t_end, dt):
+            raise ConfigError(end_key, f"{t_end:g} is not a whole number of time steps "
+                                       f"{dt_key} = {dt:g}")
+    if linsim["t_end_lqr"] < linsim["t_end"]:
+        raise ConfigError("linsim.t_end_lqr", f"{linsim['t_end_lqr']:g} is shorter than "
+                          f"linsim.t_end = {linsim['t_end']:g} (it lengthens the LQR runs only)")
+    if cfd["t_end"] < window:
+        raise ConfigError("cfd.t_end", f"{cfd['t_end']:g} is shorter than cfd.table_window = "
+                          f"{window:g} (the tables take maxima over t < table_window)")
+    interval = cfd["dt"] * cfd["sample_every"]
+    if not whole_multiple(window, interval):
+        raise ConfigError("cfd.table_window", f"{window:g} is not a whole number of sample "
+                          f"intervals cfd.dt * cfd.sample_every = {interval:g}")
+    for i, dt in enumerate(cfd["convergence"]["dt"]):
+        key = f"cfd.convergence.dt.{i}"
+        if dt == cfd["dt"]:
+            raise ConfigError(key, f"{dt:g} equals cfd.dt (the production run is the study's "
+                                   "third member)")
+        member_interval = dt * study_sample_every(cfd, dt)
+        if not whole_multiple(window, member_interval):
+            raise ConfigError(key, f"{window:g} = cfd.table_window is not a whole number of "
+                                   f"its sample intervals {member_interval:g}")
+    grid = cfd["grid"]
+    cells = [grid["ny"] * grid["nz"]]
+    for i, g in enumerate(cfd["convergence"]["grids"]):
+        if g["ny"] * g["nz"] in cells:
+            raise ConfigError(f"cfd.convergence.grids.{i}",
+                              f"{g['ny']} x {g['nz']} has as many cells as cfd.grid or the "
+                              "other member (a study needs three resolutions)")
+        cells.append(g["ny"] * g["nz"])
+        if g["stretching"] != grid["stretching"]:
+            raise ConfigError(f"cfd.convergence.grids.{i}.stretching",
+                              f"{g['stretching']:g} differs from cfd.grid.stretching = "
+                              f"{grid['stretching']:g} (the study refines one family of grids)")
+    names = [run_name(system, m) for system, multiples in cfd["runs"].items() for m in multiples]
+    for name in cfd["convergence"].get("to_t_end", []):
+        if name not in names:
+            raise ConfigError("cfd.convergence.to_t_end",
+                              f"{name!r} is not one of cfd.runs ({names})")
+
+
+def check_table_runs(runs: Mapping[str, Sequence[int]], published: Mapping[str, Any]) -> None:
+    """Every row of the paper's Table 3 (and so every CFD figure, which shows one of them)
+    has its run in cfd.runs: a missing run would only show when the table is built, after
+    every other CFD job."""
+    for row in published["table3"]:
+        system, multiple = SYSTEM_KEYS[row["system"]], int(row["E0_multiple"])
+        have = list(runs.get(system, []))
+        if multiple not in have:
+            raise ConfigError(f"cfd.runs.{system}", f"{have} lacks {multiple}, the run of "
+                              f"Table 3's {row['system']} row at {multiple} E_0")
+
+
+def check_axis(key: str, spec: Mapping[str, float]) -> None:
+    """A study axis runs upwards over at least two points (a one-point axis draws no map
+    and fits no trend)."""
+    start, stop, num = spec["start"], spec["stop"], spec["num"]
+    if num < 2:
+        raise ConfigError(f"{key}.num", f"{num} gives a one-point axis; a study axis needs "
+                                        "num >= 2 (for one point use the CLI: bound)")
+    if not stop > start:
+        raise ConfigError(key, f"stop = {stop:g} is not above start = {start:g} (an axis "
+                               "runs upwards from start to stop)")
+
+
+def check_studies(studies: Mapping[str, Any]) -> None:
+    """The axes of every study, and the robustness runs' time steps."""
+    for name in STUDY_AXES:
+        section, axis = name.split(".")
+        check_axis(f"studies.{name}", studies[section][axis])
+    robust = studies["robustness"]
+    if not robust["dt"] < robust["t_end"]:
+        raise ConfigError("studies.robustness.dt", f"{robust['dt']:g} must be smaller than "
+                          f"studies.robustness.t_end = {robust['t_end']:g}")
+    if not whole_multiple(robust["t_end"], robust["dt"]):
+        raise ConfigError("studies.robustness.t_end", f"{robust['t_end']:g} is not a whole "
+                          f"number of time steps studies.robustness.dt = {robust['dt']:g}")

@@ -1,0 +1,135 @@
+"""The workflow's configuration checks (poiseuille_control.config_checks), called directly.
+
+Each bad value is refused with one line that names its key; test_workflow runs one of them
+through Snakemake for the wiring (the dry run and the real run stop alike, before any job).
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from poiseuille_control.config_checks import ConfigError, check_axis, check_config
+from poiseuille_control.runnames import SYSTEM_KEYS
+
+REPO = Path(__file__).resolve().parents[1]
+QUICK = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
+
+
+@pytest.fixture(autouse=True)
+def in_the_checkout(monkeypatch):
+    """Snakemake runs in the checkout: relative paths (published) are taken from there."""
+    monkeypatch.chdir(REPO)
+
+
+def changed(key: str, value) -> dict:
+    """quick.yaml with the dotted ``key`` (list items by index) set to ``value``."""
+    cfg = copy.deepcopy(QUICK)
+    *parents, last = [int(k) if k.isdigit() else k for k in key.split(".")]
+    node = cfg
+    for k in parents:
+        node = node[k]
+    node[last] = value
+    return cfg
+
+
+def refusal(cfg: dict) -> str:
+    with pytest.raises(ConfigError) as info:
+        check_config(cfg, REPO)
+    line = str(info.value)
+    assert "\n" not in line and line.startswith(f"{info.value.key}: ")
+    return line
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "quick.yaml"])
+def test_the_shipped_configs_pass(name):
+    check_config(yaml.safe_load((REPO / "config" / name).read_text()), REPO)
+
+
+BAD_CONFIGS = [  # (key, value, what the one line must say)
+    ("lqr.weight", 1.0, "lqr: Additional properties"),
+    ("N.production", 4, "N.production: 4 is less than"),
+    ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
+    ("published", "../elsewhere/published.yaml",
+     "published: '../elsewhere/published.yaml' lies outside the checkout"),
+    ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
+    # values the schema accepts but that make nonsense
+    ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
+    ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
+    ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
+    ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
+    ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
+    ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
+    ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
+    ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
+    ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
+    ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
+    ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
+    ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
+                                "intervals cfd.dt * cfd.sample_every = 1"),
+    # the convergence studies
+    ("cfd.convergence.dt.1", 0.5, "cfd.convergence.dt.1: 0.5 equals cfd.dt"),
+    ("cfd.convergence.dt.1", 0.7, "cfd.convergence.dt.1: 150 = cfd.table_window is not a "
+                                  "whole number of its sample intervals 0.7"),
+    ("cfd.convergence.dt", [0.25], "cfd.convergence.dt: [0.25] is too short"),
+    ("cfd.convergence.grids.1.ny", 24,
+     "cfd.convergence.grids.1: 24 x 12 has as many cells as cfd.grid or the other member"),
+    ("cfd.convergence.grids.0.stretching", 1.0,
+     "cfd.convergence.grids.0.stretching: 1 differs from cfd.grid.stretching = 2"),
+    ("cfd.convergence.to_t_end", ["lqr_m5625"],
+     "cfd.convergence.to_t_end: 'lqr_m5625' is not one of cfd.runs"),
+    # a Table 3 run missing from cfd.runs (the table would fail after every CFD job)
+    ("cfd.runs.lqr", [2, 10000], "cfd.runs.lqr: [2, 10000] lacks 1, the run of Table 3's LQR"),
+    ("cfd.runs.ol", [], "cfd.runs.ol: [] lacks 1"),
+    # study axes: reversed, empty, one point
+    ("studies.maps.alpha", {"start": 2, "stop": 0, "num": 3},
+     "studies.maps.alpha: stop = 0 is not above start = 2"),
+    ("studies.maps.alpha.num", 0, "studies.maps.alpha.num: 0 is less than the minimum of 1"),
+    ("studies.maps.alpha.num", 1, "studies.maps.alpha.num: 1 gives a one-point axis"),
+    ("studies.maps.beta.stop", 0.0, "studies.maps.beta: stop = 0 is not above start = 0"),
+    ("studies.scaling.beta", {"start": 4, "stop": 0, "num": 3},
+     "studies.scaling.beta: stop = 0 is not above start = 4"),
+    ("studies.scaling.alpha.num", 1, "studies.scaling.alpha.num: 1 gives a one-point axis"),
+    ("studies.robustness.reynolds", {"start": 8000.0, "stop": 2000.0, "num": 3},
+     "studies.robustness.reynolds: stop = 2000 is not above start = 8000"),
+    ("studies.robustness.dt", 700.0,
+     "studies.robustness.dt: 700 must be smaller than studies.robustness.t_end = 600"),
+    ("studies.robustness.dt", 0.7,
+     "studies.robustness.t_end: 600 is not a whole number of time steps"),
+]
+
+
+@pytest.mark.parametrize("key,value,needle", BAD_CONFIGS,
+                         ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
+def test_bad_config_is_refused_in_one_line_naming_the_key(key, value, needle):
+    assert needle in refusal(changed(key, value))
+
+
+def test_every_table3_row_needs_its_run(published):
+    """Dropping any one run of Table 3 from cfd.runs is refused, naming that system."""
+    for row in published["table3"]:
+        system = SYSTEM_KEYS[row["system"]]
+        runs = [m for m in QUICK["cfd"]["runs"][system] if m != row["E0_multiple"]]
+        line = refusal(changed(f"cfd.runs.{system}", runs))
+        assert line.startswith(f"cfd.runs.{system}: ") and f"lacks {row['E0_multiple']}" in line
+
+
+def test_extra_cfd_runs_are_allowed():
+    cfg = changed("cfd.runs.lqr", [*QUICK["cfd"]["runs"]["lqr"], 2500])
+    check_config(cfg, REPO)
+
+
+@pytest.mark.parametrize("start,stop,num,ok", [
+    (0.0, 2.0, 2, True), (0.5, 0.6, 40, True),
+    (0.0, 2.0, 1, False), (2.0, 2.0, 3, False), (2.0, 1.0, 3, False),
+])
+def test_an_axis_runs_upwards_over_two_points_or_more(start, stop, num, ok):
+    spec = {"start": start, "stop": stop, "num": num}
+    if ok:
+        check_axis("a", spec)
+    else:
+        with pytest.raises(ConfigError, match=r"^a(\.num)?: "):
+            check_axis("a", spec)
