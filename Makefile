@@ -15,10 +15,11 @@ CORES  ?= all
 # Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
 THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: help install test paper quick readme studies studies-quick lint bench lock clean-results clean-venv
+.PHONY: help install test test-fast verify paper quick readme studies studies-quick lint bench lock clean-results clean-venv
 
 help:
-	@echo "make test           install .venv (if needed) and run the test suite"
+	@echo "make test           install .venv (if needed) and run the test suite (both cores)"
+	@echo "make test-fast      the tests without the end-to-end workflow runs (the edit loop)"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
@@ -41,8 +42,15 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -c "import slycot, control, poiseuille_control; print('control', control.__version__)"
 	touch $@
 
+# On every core (pytest-xdist). Tests that share one workflow run carry an xdist_group mark
+# so that run is made once, on one worker.
+PYTEST := $(THREAD_ENV) $(BIN)/python -m pytest -n auto --dist loadgroup
+
 test: $(STAMP)
-	$(THREAD_ENV) $(BIN)/python -m pytest
+	$(PYTEST)
+
+test-fast: $(STAMP)
+	$(PYTEST) -m "not e2e"
 
 paper: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml

@@ -148,7 +148,13 @@ def test_members_that_run_past_the_onset_give_it_an_uncertainty(tmp_path):
                       member_onsets=[701.5, 690.0, 693.0, 693.375])
     onset = {r["quantity"]: r for r in table3_rows(published, runs, WINDOW)}["LQG.m10000.onset"]
     assert onset["u_grid"] > 0 and onset["u_dt"] > 0
-    assert onset["exceeds"] == ("yes" if 720 - 693.5 > onset["u_total"] + 0.5 else "no")
+    # the uncertainty comes from the runs alone: a published onset just inside it is not
+    # exceeded, one just outside it is
+    u = onset["u_total"] + onset["paper_rounding"]
+    for offset, exceeds in ((0.9 * u, "no"), (-0.9 * u, "no"), (1.1 * u, "yes")):
+        moved = published | {"nonlinear_text": {"onset_erratic": 693.5 + offset}}
+        row = {r["quantity"]: r for r in table3_rows(moved, runs, WINDOW)}["LQG.m10000.onset"]
+        assert row["u_total"] == onset["u_total"] and row["exceeds"] == exceeds, offset
     # a member that stays stable gives the onset no estimate
     runs = run_family(tmp_path, "lqg_m10000", onset=693.5, rising=True, member_t_end=1000.0,
                       member_onsets=[math.nan, 690.0, 693.0, 693.375])

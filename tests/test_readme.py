@@ -22,8 +22,14 @@ def test_fills_between_the_markers_and_keeps_the_rest_byte_for_byte():
 
 
 def test_the_repository_readme_has_the_markers():
+    """`make readme` can fill the README: its markers are there once each, in order, and
+    only the text between them is replaced."""
     text = (REPO / "README.md").read_text()
-    assert filled(text, "x\n").count("x\n") >= 1
+    new = filled(text, "FILLED\n")
+    head, tail = new.split("FILLED\n")
+    assert "FILLED" not in text and new.count("FILLED") == 1
+    assert head.splitlines()[-1].startswith(START) and tail.startswith(END)
+    assert text.startswith(head) and text.endswith(tail)
 
 
 @pytest.mark.parametrize(

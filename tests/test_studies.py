@@ -188,11 +188,18 @@ def test_open_loop_optimum_scales_as_R_squared_and_t_max_as_R():
 
 
 def test_converged_optimum_checks_theta_at_the_next_N():
-    sp = st.converged_optimum("ol", 1000.0, [0.0], st.axis(0.0, 4.0, 3), [16, 20, 24, 32],
-                              1e-6)
-    assert sp.N in (16, 20, 24)
-    assert sp.resolution.changes[-1] <= 1e-6
-    assert sp.resolution.values[-1][1] == pytest.approx(sp.optimum.theta, rel=1e-6)
+    candidates, tolerance = [16, 20, 24, 32], 1e-6
+    sp = st.converged_optimum("ol", 1000.0, [0.0], st.axis(0.0, 4.0, 3), candidates,
+                              tolerance)
+    # N is the first candidate whose optimum agrees with the next candidate's to the tolerance
+    k = candidates.index(sp.N)
+    assert list(sp.resolution.candidates) == candidates[: k + 2]
+    assert all(c > tolerance for c in sp.resolution.changes[:-1])
+    assert sp.resolution.values[-1][0] == sp.optimum.theta
+    # ... and that agreement holds when theta is recomputed independently at the next N
+    check = st.point_function("ol", 1000.0, candidates[k + 1])(sp.optimum.alpha,
+                                                               sp.optimum.beta).theta
+    assert abs(sp.optimum.theta - check) <= tolerance * abs(check)
 
 
 # --- scaling merge --------------------------------------------------------------------

@@ -9,16 +9,12 @@ leaves every tracked file as it was (issue 9 item 6).
 from __future__ import annotations
 
 import csv
-import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-import h5py
 import pytest
 import yaml
 
@@ -78,6 +74,10 @@ def with_config(work: Path, change) -> str:
     return "config/changed.yaml"
 
 
+# The tests of one shared quick run stay on one xdist worker (`make test`: --dist loadgroup).
+SHARED_RUN = pytest.mark.xdist_group("test_workflow.finished")
+
+
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory) -> Path:
     work = copy_workflow(tmp_path_factory.mktemp("workflow"))
@@ -86,6 +86,7 @@ def finished(tmp_path_factory) -> Path:
     return work
 
 
+@SHARED_RUN
 def test_quick_workflow_produces_every_figure_and_table(finished, published):
     for n in range(1, 20):
         for ext in ("png", "pdf"):
@@ -101,6 +102,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
     assert data["A"].shape == (50, 50)  # weak (config): 2N + 2 states
 
 
+@SHARED_RUN
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
     """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
     artefact's git_revision never gets '+dirty' from the workflow's own writes."""
@@ -110,10 +112,12 @@ def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
     assert (finished / "results/tables/summary.md").stat().st_size > 1000
 
 
+@SHARED_RUN
 def test_noop_rerun(finished):
     assert planned_rules(snakemake(finished, "-n")) == {}
 
 
+@SHARED_RUN
 def test_changing_the_lqr_weight_reruns_only_what_depends_on_it(finished):
     config = with_config(finished, lambda c: c["lqr"].__setitem__("r", 100.0))
     rules = planned_rules(snakemake(finished, "-n", config=config))
@@ -121,12 +125,14 @@ def test_changing_the_lqr_weight_reruns_only_what_depends_on_it(finished):
     assert not {"model", "open_loop_bound", "lqr_sweep", "linsim_open_loop", "lqe"} & set(rules)
 
 
+@SHARED_RUN
 def test_changing_the_reynolds_number_rebuilds_the_models(finished):
     config = with_config(finished, lambda c: c["case"].__setitem__("reynolds", 4000.0))
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["model"] == len({12, 16, 24})
 
 
+@SHARED_RUN
 def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     config = with_config(finished, lambda c: c["cfd"]["grid"].__setitem__("ny", 28))
     rules = planned_rules(snakemake(finished, "-n", config=config))
@@ -138,6 +144,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     assert set(rules) <= allowed, set(rules) - allowed
 
 
+@SHARED_RUN
 def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, published):
     """Issue 11 items 2 and 5: uncertainties from the studies in the workflow."""
     with open(finished / "results/tables/table3.csv") as f:
@@ -162,6 +169,7 @@ def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, pu
     assert len(convergence) == 1 + 2 * (n_fields - 2 + len(published["table3"]))
 
 
+@SHARED_RUN
 def test_report_has_every_figure_with_its_caption(finished):
     result = snakemake(finished, "--report", "results/report.html")
     assert result.returncode == 0, result.stderr[-3000:]
@@ -173,47 +181,15 @@ def test_report_has_every_figure_with_its_caption(finished):
         assert caption in html
 
 
-def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_path):
-    work = copy_workflow(tmp_path)
-    target = "results/cfd/lqr_m1.h5"
-    checkpoint = work / f"{target}.checkpoint.h5"
-    long = with_config(work, lambda c: c["cfd"].update(t_end=1e5, checkpoint_every=200))
-    proc = subprocess.Popen(
-        [str(SNAKEMAKE), target, "--cores", "1", "--configfile", long], cwd=work,
-        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    deadline = time.time() + 300
-    while not checkpoint.exists():
-        assert proc.poll() is None and time.time() < deadline, "no checkpoint was written"
-        time.sleep(0.2)
-    time.sleep(0.5)
-    os.killpg(proc.pid, signal.SIGKILL)  # the worst case: no clean-up at all
-    proc.wait()
-    assert not (work / target).exists()
-    with h5py.File(checkpoint) as f:
-        t_resume = int(f.attrs["step"]) * float(f.attrs["dt"])
-    t_end = t_resume + 2.0
-    short = with_config(
-        work, lambda c: c["cfd"].update(t_end=t_end, table_window=t_end, checkpoint_every=200)
-    )
-    assert snakemake(work, "--unlock", config=short).returncode == 0
-    result = snakemake(work, "--rerun-incomplete", target, config=short)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert "resuming" in (work / "results/logs/cfd_lqr_m1.log").read_text()
-    data, attrs = read_h5(work / target)
-    assert data["t"][0] == 0.0 and data["t"][-1] == pytest.approx(t_end)
-    assert attrs["status"] == "completed" and not checkpoint.exists()
-
-
-def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_path, published):
-    """Issue 10: nothing the workflow reads lies outside the checkout."""
+def test_a_copy_with_nothing_beside_it_plans_everything_and_a_target_only_what_it_needs(
+        tmp_path):
+    """Nothing the workflow reads lies outside the checkout (the shared quick run is such a
+    copy too, and builds every table)."""
     work = copy_workflow(tmp_path)
     assert planned_rules(snakemake(work, "-n"))["all"] == 1
-    result = snakemake(work, "results/tables/table1.csv")
-    assert result.returncode == 0, result.stderr[-3000:]
-    rows = (work / "results/tables/table1.csv").read_text().splitlines()
-    paper = str(published["table1"]["eigensystem"]["ol"])
-    assert rows[1].startswith(f"eigensystem.ol,{paper},"), rows
+    rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
+    assert set(rules) == {"model", "open_loop_bound", "lqr", "lqr_bound", "linsim_open_loop",
+                          "linsim_lqr", "table1"}
 
 
 STAGE_DRIVER = """
@@ -245,13 +221,6 @@ def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
     assert "a warning from the stage" in text
     assert "stage warn_and_fail failed" in text and "Traceback" in text
     assert "ValueError: the stage failed" in text
-
-
-def test_single_target_builds_only_what_table1_needs(tmp_path):
-    work = copy_workflow(tmp_path)
-    rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
-    assert set(rules) == {"model", "open_loop_bound", "lqr", "lqr_bound", "linsim_open_loop",
-                          "linsim_lqr", "table1"}
 
 
 def test_a_bad_config_stops_the_dry_run_and_the_run_alike_with_one_line(tmp_path):

@@ -26,7 +26,8 @@ from poiseuille_control.h5store import MARK
 
 from ..test_workflow import SNAKEMAKE, copy_workflow
 
-pytestmark = pytest.mark.e2e
+# every test shares one run: all on one xdist worker (`make test`: --dist loadgroup)
+pytestmark = [pytest.mark.e2e, pytest.mark.xdist_group("faults.clean")]
 
 HOOKS = Path(__file__).with_name("hooks")
 MODEL = "results/models/N24.h5"
