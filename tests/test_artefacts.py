@@ -6,7 +6,7 @@ import pytest
 
 from poiseuille_control.artefacts import check_output, load_model, read_h5, save_model, write_h5
 from poiseuille_control.energy import energy_matrix
-from poiseuille_control.h5store import UnreadableFile
+from poiseuille_control.h5store import REMEDY, UnreadableFile
 
 from .conftest import paper_model
 
@@ -102,7 +102,7 @@ def test_damaged_artefact_is_one_line_naming_it(tmp_path, damage, problem):
         read_h5(path)
     message = str(err.value)
     assert "\n" not in message and message.startswith(f"{path} is {problem} (")
-    assert message.endswith("delete it and rerun")
+    assert message.endswith(f": {REMEDY}")
 
 
 def test_missing_dataset_or_attribute_names_the_file(tmp_path):

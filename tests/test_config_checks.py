@@ -7,12 +7,19 @@ through Snakemake for the wiring (the dry run and the real run stop alike, befor
 from __future__ import annotations
 
 import copy
+import os
 from pathlib import Path
 
 import pytest
 import yaml
 
-from poiseuille_control.config_checks import ConfigError, check_axis, check_config
+from poiseuille_control.config_checks import (
+    ConfigError,
+    SetupError,
+    check_axis,
+    check_config,
+    check_setup,
+)
 from poiseuille_control.runnames import SYSTEM_KEYS
 
 REPO = Path(__file__).resolve().parents[1]
@@ -133,3 +140,23 @@ def test_an_axis_runs_upwards_over_two_points_or_more(start, stop, num, ok):
     else:
         with pytest.raises(ConfigError, match=r"^a(\.num)?: "):
             check_axis("a", spec)
+
+
+def test_an_interpreter_path_with_a_space_is_refused_at_start(tmp_path):
+    check_setup("/opt/venv/bin/python", tmp_path)
+    with pytest.raises(SetupError, match=r"^the Python interpreter '/my dir/.venv/bin/python' "
+                                         "has a space in its path"):
+        check_setup("/my dir/.venv/bin/python", tmp_path)
+
+
+def test_a_results_folder_that_cannot_be_written_is_refused_at_start(tmp_path, monkeypatch):
+    results = tmp_path / "results"
+    check_setup("python", results)  # not there yet: the first job makes it
+    (results / "logs").mkdir(parents=True)
+    check_setup("python", results)
+    # os.access, not the mode bits: root may write anywhere, and so passes
+    locked = str(results / "logs")
+    real_access = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: p != locked and real_access(p, mode))
+    with pytest.raises(SetupError, match=rf"^{locked} is not writable"):
+        check_setup("python", results)

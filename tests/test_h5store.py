@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from poiseuille_control.h5store import MARK, UnreadableFile, digest, read_sealed, sealed_h5
+from poiseuille_control.h5store import MARK, REMEDY, UnreadableFile, digest, read_sealed, sealed_h5
 
 
 def test_digest_depends_on_values_types_and_structure_not_on_order():
@@ -41,4 +41,4 @@ def test_unreadable_file_is_an_oserror_with_one_line(tmp_path):
     with pytest.raises(OSError) as err:
         read_sealed(path)
     assert isinstance(err.value, UnreadableFile)
-    assert str(err.value) == f"{path} is unreadable (truncated, or not HDF5): delete it and rerun"
+    assert str(err.value) == f"{path} is unreadable (truncated, or not HDF5): {REMEDY}"

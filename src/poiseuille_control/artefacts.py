@@ -99,8 +99,10 @@ class _Contents(dict):
         self.path, self.kind = path, kind
 
     def __missing__(self, name: str):
+        # sealed, so `verify` passes it: only a forced rerun of its job rebuilds it
         raise UnreadableFile(self.path, f"has no {self.kind} {name!r} (made by another "
-                                        "version?)")
+                                        "version?)",
+                             f"rebuild it: rerun with `--forcerun {self.path}`")
 
 
 def read_h5(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, Any]]:

@@ -1,4 +1,4 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (issue 2, section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal,verify} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
@@ -6,7 +6,8 @@ residual threshold (sections 6.1-6.2), numerical overflow, or running out of mem
 N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
 50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
 output goes away (``... | head``) the command stops quietly with status 141, as a shell
-tool killed by SIGPIPE does.
+tool killed by SIGPIPE does; any other output failure (full disk, closed stdout) is one line
+and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import math
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -110,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
     _add_optimal_parser(sub)
+    _add_verify_parser(sub)
     return parser
 
 
@@ -217,9 +220,80 @@ def _optimal_text(result: dict) -> str:
             f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
 
 
+def _add_verify_parser(sub) -> None:
+    """``verify``: every artefact of a results folder checked in one pass (:mod:`.verify`)."""
+    verify = sub.add_parser("verify", help="check every artefact of a results folder; "
+                                           "--repair rebuilds the bad ones")
+    verify.add_argument("results", nargs="?", default="results",
+                        help="the results folder (default: results)")
+    verify.add_argument("--repair", action="store_true",
+                        help="delete the bad files and rebuild them with Snakemake")
+    verify.add_argument("--configfile", default="config/config.yaml",
+                        help="the configuration the results were made with (for --repair)")
+    verify.add_argument("--cores", default="all", help="Snakemake's --cores for --repair")
+
+
+def _verify(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    """One line per bad file on stdout; exit 1 if any is left (after ``--repair``: if the
+    rebuild failed or left one)."""
+    from .verify import check, repair
+
+    results = Path(args.results)
+    if not results.is_dir():
+        parser.exit(2, f"{parser.prog}: error: {args.results}: no such folder\n")
+    root = results.resolve().parent
+    bad = check(results, root)
+    status = _emit(parser, [item.line() for item in bad])
+    if status or not bad:
+        return status
+    remedy = (f"python -m poiseuille_control verify {args.results} --repair "
+              f"--configfile {args.configfile}")
+    if not args.repair:
+        print(f"{parser.prog}: {len(bad)} bad artefact(s); repair with: {remedy}",
+              file=sys.stderr)
+        return 1
+    print(f"{parser.prog}: deleting and rebuilding {len(bad)} artefact(s)", file=sys.stderr)
+    if repair(bad, root, args.configfile, args.cores) != 0:
+        print(f"{parser.prog}: the rebuild failed (see Snakemake's message above)",
+              file=sys.stderr)
+        return 1
+    left = check(results, root)
+    return _emit(parser, [item.line() for item in left]) or (1 if left else 0)
+
+
+def _emit(parser: argparse.ArgumentParser, lines: Sequence[str]) -> int:
+    """Print ``lines`` on stdout; 0, or the exit status of an output that failed.
+
+    A reader that went away (``| head``) is not an error of ours: quiet, status 141.  A full
+    disk (``> /dev/full``), a closed stdout (``>&-``) or any other write error is one line
+    on stderr and status 2.  Either way stdout is pointed at /dev/null afterwards, so the
+    interpreter's final flush does not raise again.
+    """
+    try:
+        if sys.stdout is None:  # started with stdout closed
+            raise OSError("standard output is closed")
+        for line in lines:
+            print(line)
+        sys.stdout.flush()  # a broken pipe or full disk shows here, not at interpreter exit
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except OSError as err:
+        _silence_stdout()
+        text = err.strerror or str(err)
+        parser.exit(2, f"{parser.prog}: error: cannot write the output: {text}\n")
+    return 0
+
+
+def _silence_stdout() -> None:
+    os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.command == "verify":
+        return _verify(parser, args)
     try:
         with threadpool_limits(1):
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal}[args.command](args)
@@ -229,16 +303,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog}: interrupted\n")
-    try:
-        for line in _lines(args, result):
-            print(line)
-        sys.stdout.flush()  # a broken pipe shows here, not at interpreter exit
-    except BrokenPipeError:
-        # The reader has gone (`| head`): not an error of ours. Point stdout at /dev/null so
-        # the interpreter's final flush does not raise again.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_BROKEN_PIPE
-    return 0
+    return _emit(parser, _lines(args, result))
 
 
 if __name__ == "__main__":

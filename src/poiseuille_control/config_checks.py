@@ -11,6 +11,8 @@ Kept free of heavy imports (no numpy): the workflow runs this on every start.
 from __future__ import annotations
 
 import math
+import os
+import shlex
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -190,3 +192,30 @@ def check_studies(studies: Mapping[str, Any]) -> None:
     if not whole_multiple(robust["t_end"], robust["dt"]):
         raise ConfigError("studies.robustness.t_end", f"{robust['t_end']:g} is not a whole "
                           f"number of time steps studies.robustness.dt = {robust['dt']:g}")
+
+
+class SetupError(RuntimeError):
+    """A checkout or machine the workflow cannot run in; ``str()`` is one line."""
+
+
+def check_setup(executable: str, results: str | Path) -> None:
+    """What would make every job fail late, refused at start.
+
+    - Snakemake's ``script:`` directive runs ``<interpreter> <script>`` through the shell
+      without quoting the interpreter (a known Snakemake limitation), so a Python whose path
+      has a space (a checkout under "my dir" with its .venv inside) fails every job with
+      exit 127.  The checkout itself may have spaces in its path.
+    - A results folder (or one of its folders) that cannot be written fails at the first
+      job's log file with a long traceback.
+    """
+    if any(c.isspace() for c in executable):
+        raise SetupError(f"the Python interpreter {executable!r} has a space in its path, "
+                         "which Snakemake's script directive cannot run: put the checkout "
+                         "(or its .venv) under a path without spaces")
+    results = Path(results)
+    if not results.exists():
+        return
+    for folder, _, _ in os.walk(results):
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise SetupError(f"{folder} is not writable: make it writable "
+                             f"(chmod -R u+w {shlex.quote(str(results))}) or run elsewhere")

@@ -26,15 +26,18 @@ import numpy as np
 from .atomic import atomic_path
 
 MARK = "content_sha256"
-REMEDY = "delete it and rerun"
+# A deleted intermediate is not rebuilt by a plain rerun when what was made from it is up to
+# date; `verify --repair` finds such files too and rebuilds them (docs/faults.md).
+REMEDY = ("repair with `python -m poiseuille_control verify --repair --configfile "
+          "<the run's config>`")
 
 
 class UnreadableFile(OSError):
     """A file that cannot be trusted; the message is one line naming it and the remedy."""
 
-    def __init__(self, path: str | os.PathLike, problem: str):
+    def __init__(self, path: str | os.PathLike, problem: str, remedy: str = REMEDY):
         self.path, self.problem = str(path), problem
-        super().__init__(f"{path} {problem}: {REMEDY}")
+        super().__init__(f"{path} {problem}: {remedy}")
 
 
 def digest(value: Any) -> str:

@@ -3,7 +3,13 @@ import sys
 from pathlib import Path
 
 import yaml
-from poiseuille_control.config_checks import ConfigError, check_config, study_sample_every
+from poiseuille_control.config_checks import (
+    ConfigError,
+    SetupError,
+    check_config,
+    check_setup,
+    study_sample_every,
+)
 from poiseuille_control.plots import PAPER_FIGURES
 from poiseuille_control.runnames import run_name, study_input
 
@@ -12,8 +18,12 @@ SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 # The same checks in the dry run as in the real run, before any job (config_checks).
 try:
     check_config(config, workflow.basedir)
+    check_setup(sys.executable, "results")
 except ConfigError as err:
     print(f"config error: {err}", file=sys.stderr)
+    sys.exit(1)
+except SetupError as err:
+    print(f"error: {err}", file=sys.stderr)
     sys.exit(1)
 
 _SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]

@@ -6,6 +6,7 @@ Everything the stage prints, warns or raises goes to the rule's log; on failure 
 gets one line (the error, and where the traceback is), and the job exits 1.
 """
 
+import errno
 import logging
 import os
 import sys
@@ -14,7 +15,22 @@ from importlib import import_module
 from threadpoolctl import threadpool_limits
 
 from poiseuille_control.artefacts import check_output
-from poiseuille_control.h5store import UnreadableFile
+from poiseuille_control.h5store import REMEDY, UnreadableFile
+
+WRITE_ERRORS = (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
+
+
+def write_error(err: BaseException) -> int | None:
+    """The errno of a full disk, a file size limit or a quota behind ``err``, else None."""
+    seen = err
+    while seen is not None:
+        if isinstance(seen, OSError) and seen.errno in WRITE_ERRORS:
+            return seen.errno
+        seen = seen.__cause__ or seen.__context__
+    text = str(err)
+    return next((code for code in WRITE_ERRORS
+                 if f"errno = {code}," in text or os.strerror(code) in text), None)
+
 
 snakemake = globals()["snakemake"]  # injected by Snakemake
 log_path = snakemake.log[0] if snakemake.log else None
@@ -44,6 +60,11 @@ try:
 except Exception as err:
     logging.getLogger("stage").exception("stage %s failed", snakemake.params.stage)
     message = str(err) if isinstance(err, UnreadableFile) else f"{type(err).__name__}: {err}"
+    code = write_error(err)
+    if code is not None:  # HDF5's own message names no file, or only the temporary one
+        # Snakemake removed the previous version before the job: a rerun may not need it
+        message = (f"cannot write {', '.join(snakemake.output)}: {os.strerror(code)}: make "
+                   f"room, then {REMEDY}, and rerun")
     message = " ".join(message.split())  # one line, whatever the exception's text
     where = f" (traceback in {log_path})" if log_path else ""
     rule = getattr(snakemake, "rule", snakemake.params.stage)
