@@ -23,6 +23,7 @@ help:
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
+	@echo "make verify         check every artefact of results/ (paper, quick and studies end with it)"
 	@echo "make lint           ruff, snakefmt --check, snakemake --lint (exceptions: workflow/README.md)"
 	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
 	@echo "make studies-quick  the same at small N on coarse grids (config/quick.yaml)"
@@ -52,20 +53,34 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	$(PYTEST) -m "not e2e"
 
+# Every run ends with the verify pass: damage a rerun cannot see (bytes changed with the
+# modification time kept, an intermediate gone) is found here (docs/faults.md).
+VERIFY := $(BIN)/python -m poiseuille_control verify results --configfile
+CONFIG ?= config/config.yaml
+
 paper: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
+	$(VERIFY) config/config.yaml
 
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+	$(VERIFY) config/quick.yaml
 
 # The studies beyond the paper (config `studies:`), then their report.
 studies: $(STAMP)
 	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml
 	$(BIN)/snakemake studies --cores $(CORES) --configfile config/config.yaml \
 	  --report results/studies/report.html
+	$(VERIFY) config/config.yaml
 
 studies-quick: $(STAMP)
 	$(BIN)/snakemake studies --cores $(CORES) --configfile config/quick.yaml
+	$(VERIFY) config/quick.yaml
+
+# Check every artefact of results/ (CONFIG: the configuration they were made with, for the
+# repair command printed when one is bad).
+verify: $(STAMP)
+	$(VERIFY) $(CONFIG)
 
 # The only step that writes a tracked file: README.md's tables, from the paper config's
 # summary (the DAG declares results/tables/summary.md and never touches README.md).

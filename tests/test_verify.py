@@ -91,7 +91,7 @@ def test_the_command_prints_one_line_per_bad_file_and_the_remedy(tmp_path):
     assert result.stdout.splitlines() == [
         "results/models/N24.h5 is unreadable (truncated, or not HDF5)"]
     assert result.stderr.splitlines() == [
-        "poiseuille-control: 1 bad artefact(s); repair with: python -m poiseuille_control "
-        "verify results --repair --configfile config/quick.yaml"]
+        f"poiseuille-control: 1 bad artefact(s); repair with: {sys.executable} -m "
+        "poiseuille_control verify results --repair --configfile config/quick.yaml"]
     result = verify("nowhere", cwd=tmp_path)
     assert result.returncode == 2 and result.stderr.count("\n") == 1 and "nowhere" in result.stderr

@@ -2,6 +2,11 @@
 
 import sys
 
-from .cli import main
+if sys.argv[1:2] == ["verify"]:  # the make targets' last step: without the numerics' imports
+    from .verify import main
+
+    sys.exit(main(sys.argv[2:]))
+
+from .cli import main  # noqa: E402
 
 sys.exit(main())

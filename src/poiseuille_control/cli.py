@@ -15,21 +15,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from . import verify
 from .bounds import closed_loop_bound, open_loop_bound
 from .convergence import refinement_study
 from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import lqr
+from .terminal import OneLineErrorParser, emit
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
-EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, what a shell reports for `seq 1e9 | head`
 
 
 def _finite_float(name: str):
@@ -90,13 +89,6 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
                              "boundary condition in the states (LQR converges like N^-2)")
 
 
-class OneLineErrorParser(argparse.ArgumentParser):
-    """Report a usage error as a single line on stderr (no usage dump), exit status 2."""
-
-    def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineErrorParser(
         prog="poiseuille-control",
@@ -112,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
     _flow_arguments(eigs)
     _add_optimal_parser(sub)
-    _add_verify_parser(sub)
+    verify.add_parser(sub)
     return parser
 
 
@@ -220,80 +212,11 @@ def _optimal_text(result: dict) -> str:
             f"alpha = {result['alpha']:.6f}, beta = {result['beta']:.6f}")
 
 
-def _add_verify_parser(sub) -> None:
-    """``verify``: every artefact of a results folder checked in one pass (:mod:`.verify`)."""
-    verify = sub.add_parser("verify", help="check every artefact of a results folder; "
-                                           "--repair rebuilds the bad ones")
-    verify.add_argument("results", nargs="?", default="results",
-                        help="the results folder (default: results)")
-    verify.add_argument("--repair", action="store_true",
-                        help="delete the bad files and rebuild them with Snakemake")
-    verify.add_argument("--configfile", default="config/config.yaml",
-                        help="the configuration the results were made with (for --repair)")
-    verify.add_argument("--cores", default="all", help="Snakemake's --cores for --repair")
-
-
-def _verify(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
-    """One line per bad file on stdout; exit 1 if any is left (after ``--repair``: if the
-    rebuild failed or left one)."""
-    from .verify import check, repair
-
-    results = Path(args.results)
-    if not results.is_dir():
-        parser.exit(2, f"{parser.prog}: error: {args.results}: no such folder\n")
-    root = results.resolve().parent
-    bad = check(results, root)
-    status = _emit(parser, [item.line() for item in bad])
-    if status or not bad:
-        return status
-    remedy = (f"python -m poiseuille_control verify {args.results} --repair "
-              f"--configfile {args.configfile}")
-    if not args.repair:
-        print(f"{parser.prog}: {len(bad)} bad artefact(s); repair with: {remedy}",
-              file=sys.stderr)
-        return 1
-    print(f"{parser.prog}: deleting and rebuilding {len(bad)} artefact(s)", file=sys.stderr)
-    if repair(bad, root, args.configfile, args.cores) != 0:
-        print(f"{parser.prog}: the rebuild failed (see Snakemake's message above)",
-              file=sys.stderr)
-        return 1
-    left = check(results, root)
-    return _emit(parser, [item.line() for item in left]) or (1 if left else 0)
-
-
-def _emit(parser: argparse.ArgumentParser, lines: Sequence[str]) -> int:
-    """Print ``lines`` on stdout; 0, or the exit status of an output that failed.
-
-    A reader that went away (``| head``) is not an error of ours: quiet, status 141.  A full
-    disk (``> /dev/full``), a closed stdout (``>&-``) or any other write error is one line
-    on stderr and status 2.  Either way stdout is pointed at /dev/null afterwards, so the
-    interpreter's final flush does not raise again.
-    """
-    try:
-        if sys.stdout is None:  # started with stdout closed
-            raise OSError("standard output is closed")
-        for line in lines:
-            print(line)
-        sys.stdout.flush()  # a broken pipe or full disk shows here, not at interpreter exit
-    except BrokenPipeError:
-        _silence_stdout()
-        return EXIT_BROKEN_PIPE
-    except OSError as err:
-        _silence_stdout()
-        text = err.strerror or str(err)
-        parser.exit(2, f"{parser.prog}: error: cannot write the output: {text}\n")
-    return 0
-
-
-def _silence_stdout() -> None:
-    os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command == "verify":
-        return _verify(parser, args)
+        return verify.run(parser.prog, args)
     try:
         with threadpool_limits(1):
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal}[args.command](args)
@@ -303,7 +226,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog}: interrupted\n")
-    return _emit(parser, _lines(args, result))
+    return emit(parser.prog, _lines(args, result))
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ next ``make paper`` (or whichever run made them) is complete and identical to a 
 
 from __future__ import annotations
 
+import argparse
 import base64
 import json
 import os
@@ -28,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .h5store import UnreadableFile, read_sealed
+from .terminal import EXIT_ERROR, OneLineErrorParser, emit
 
 CHECKPOINT_SUFFIX = ".checkpoint.h5"  # CFD checkpoints: checked (and discarded) on resume
 
@@ -127,3 +129,52 @@ def _relative(path: Path, root: Path) -> str:
         return str(path.resolve().relative_to(root.resolve()))
     except ValueError:
         return str(path)
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """The ``verify`` subcommand of the package's command line."""
+    parser = sub.add_parser("verify", help="check every artefact of a results folder; "
+                                           "--repair rebuilds the bad ones")
+    parser.add_argument("results", nargs="?", default="results",
+                        help="the results folder (default: results)")
+    parser.add_argument("--repair", action="store_true",
+                        help="delete the bad files and rebuild them with Snakemake")
+    parser.add_argument("--configfile", default="config/config.yaml",
+                        help="the configuration the results were made with (for --repair)")
+    parser.add_argument("--cores", default="all", help="Snakemake's --cores for --repair")
+    return parser
+
+
+def run(prog: str, args: argparse.Namespace) -> int:
+    """One line per bad file on stdout; exit 1 if any is left (after ``--repair``: if the
+    rebuild failed or left one), 2 for a results folder that is not there."""
+    results = Path(args.results)
+    if not results.is_dir():
+        print(f"{prog}: error: {args.results}: no such folder", file=sys.stderr)
+        return EXIT_ERROR
+    root = results.resolve().parent
+    bad = check(results, root)
+    status = emit(prog, [item.line() for item in bad])
+    if status or not bad:
+        return status
+    python = os.path.relpath(sys.executable)  # .venv/bin/python from the checkout
+    python = sys.executable if python.startswith("..") else python
+    remedy = (f"{python} -m poiseuille_control verify {args.results} --repair "
+              f"--configfile {args.configfile}")
+    if not args.repair:
+        print(f"{prog}: {len(bad)} bad artefact(s); repair with: {remedy}", file=sys.stderr)
+        return 1
+    print(f"{prog}: deleting and rebuilding {len(bad)} artefact(s)", file=sys.stderr)
+    if repair(bad, root, args.configfile, args.cores) != 0:
+        print(f"{prog}: the rebuild failed (see Snakemake's message above)", file=sys.stderr)
+        return 1
+    left = check(results, root)
+    return emit(prog, [item.line() for item in left]) or (1 if left else 0)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m poiseuille_control verify ...`` without importing the numerics (the
+    workflow's make targets end with it: it must cost well under the 2 s budget)."""
+    parser = OneLineErrorParser(prog="poiseuille-control")
+    args = add_parser(parser.add_subparsers(dest="command", required=True)).parse_args(argv)
+    return run(parser.prog, args)
