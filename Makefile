@@ -19,7 +19,7 @@ THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
 help:
 	@echo "make test           install .venv (if needed) and run the test suite (both cores)"
-	@echo "make test-fast      the tests without the end-to-end workflow runs (the edit loop)"
+	@echo "make test-fast      the tests without the workflow runs and the slowest numerics (edit loop)"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into README.md"
@@ -43,15 +43,15 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -c "import slycot, control, poiseuille_control; print('control', control.__version__)"
 	touch $@
 
-# On every core (pytest-xdist). Tests that share one workflow run carry an xdist_group mark
-# so that run is made once, on one worker.
+# On every core (pytest-xdist); tests/conftest.py keeps the tests of one module-scoped fixture
+# (a workflow run, a large model) on one worker, so it is built once.
 PYTEST := $(THREAD_ENV) $(BIN)/python -m pytest -n auto --dist loadgroup
 
 test: $(STAMP)
 	$(PYTEST)
 
 test-fast: $(STAMP)
-	$(PYTEST) -m "not e2e"
+	$(PYTEST) -m "not e2e and not slow"
 
 # Every run ends with the verify pass: damage a rerun cannot see (bytes changed with the
 # modification time kept, an intermediate gone) is found here (docs/faults.md).

@@ -28,3 +28,14 @@ def paper_model(N: int, outputs: str = "streamwise", discretisation: str = DISCR
     """The paper's test case alpha = 0, beta = 2.044, R = 5000 at discretisation N."""
     return build_model(FlowParameters(0.0, 2.044, 5000.0, N), outputs=outputs,
                        discretisation=discretisation)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (`make test`: --dist loadgroup), the tests that share a module-scoped
+    fixture (a workflow run, a model at large N) stay on one worker, so it is built once."""
+    for item in items:
+        fixtures = getattr(item, "_fixtureinfo", None)
+        defs = fixtures.name2fixturedefs.values() if fixtures else ()
+        if any(d[-1].scope == "module" for d in defs if d):
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__))

@@ -27,6 +27,7 @@ def random_spd(n, rng):
     return M @ M.T + n * np.eye(n)
 
 
+@pytest.mark.slow
 def test_two_by_two_non_normal_analytic():
     """A = [[-1, a], [0, -2]], Q = I: compare with a fine brute-force scan."""
     a = 10.0
@@ -49,6 +50,7 @@ def test_jordan_block_uses_well_conditioned_fallback():
     assert b.t_max == pytest.approx(t[exact.argmax()], abs=1e-4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(5))
 def test_random_stable_matrices_with_many_local_maxima(seed):
     """Oscillatory non-normal systems and non-identity Q: the global maximum is found."""

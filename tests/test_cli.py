@@ -37,6 +37,7 @@ def test_eigs_json_least_stable_first(capsys):
     assert all(a[0] >= b[0] for a, b in zip(eig, eig[1:], strict=False))
 
 
+@pytest.mark.slow
 def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
     """Issue 8: with every BC in the states (galerkin) theta_LQR at alpha != 0 converges only
     algebraically in N.  --N-study makes N the finest of N, 2N/3, N/2 and gives its
@@ -58,6 +59,7 @@ def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
     assert len(lines) == 3 and lines[1].startswith("N study (N = 40, 27, 20), theta: richardson")
 
 
+@pytest.mark.slow
 def test_n_study_of_the_default_model_is_converged_at_alpha_nonzero(capsys):
     """The weak default converges spectrally with control: at N = 40 the N-study uncertainty
     and the change to N = 80 are both below 1e-6 of theta_LQR."""

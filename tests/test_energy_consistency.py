@@ -65,6 +65,7 @@ def test_open_loop_bound_converges_in_N(case):
     np.testing.assert_allclose(t_max, t_max[-1], rtol=1e-6)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", CASES)
 def test_lqr_bound_converges_in_N(case):
     """Issue 8's criterion for the default model: theta_LQR and t_max to 1e-6 between
@@ -123,6 +124,7 @@ def dense_epsilon(A, Q, times):
     return np.array(out)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", [(1.0, 0.0, 1000.0), (1.0, 1.0, 1000.0), (1.5, 0.5, 5000.0)])
 def test_bound_search_against_dense_sampling_on_flow_models(case):
     """For alpha != 0, epsilon(t) oscillates with many local maxima: the search finds the

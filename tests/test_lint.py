@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 
@@ -19,6 +21,7 @@ def documented_exceptions() -> set[str]:
     return set(re.findall(r"^- `(.+?)`", block, re.M))
 
 
+@pytest.mark.slow
 def test_snakemake_lint_reports_only_the_documented_exceptions():
     result = subprocess.run(
         [str(SNAKEMAKE), "--lint"], cwd=REPO, capture_output=True, text=True, timeout=300

@@ -13,6 +13,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_lqe_readings_study_runs_and_its_equivalent_readings_agree():
     result = subprocess.run(
         [sys.executable, str(REPO / "studies" / "lqe_readings.py"), "--N", "12",

@@ -171,6 +171,7 @@ def test_lqr_pairs_against_paper(published, lqr_40):
     assert data["theta"] == pytest.approx(published["table1"]["eigensystem"]["lqr"], rel=1e-4)
 
 
+@pytest.mark.slow
 def test_figures_are_written(tmp_path, open_loop_30, lqr_40):
     _, _, closed = lqr_40
     for name, figure, data in [

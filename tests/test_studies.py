@@ -174,6 +174,7 @@ def _alpha0_optimum(R: float):
     return st.optimum(point, [0.0], st.axis(0.0, 4.0, 5), bounds=((0.0, 0.0), (0.0, None)))
 
 
+@pytest.mark.slow
 def test_open_loop_optimum_scales_as_R_squared_and_t_max_as_R():
     """theta_max ~ R^2, t_max ~ R (Gustavsson 1991; Reddy & Henningson 1993), alpha = 0."""
     R = [500.0, 1000.0, 2000.0, 4000.0]

@@ -70,6 +70,7 @@ def test_bad_weight(r):
         lqr(paper_model(12), r)
 
 
+@pytest.mark.slow
 def test_lqr_bound_of_table1(published):
     """theta_LQR = 848.81 at t = 187.03 (N = 100, r = 128); Table 1 targets 0.1 %."""
     ref = published["table1"]["eigensystem"]

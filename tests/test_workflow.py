@@ -74,10 +74,6 @@ def with_config(work: Path, change) -> str:
     return "config/changed.yaml"
 
 
-# The tests of one shared quick run stay on one xdist worker (`make test`: --dist loadgroup).
-SHARED_RUN = pytest.mark.xdist_group("test_workflow.finished")
-
-
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory) -> Path:
     work = copy_workflow(tmp_path_factory.mktemp("workflow"))
@@ -86,7 +82,6 @@ def finished(tmp_path_factory) -> Path:
     return work
 
 
-@SHARED_RUN
 def test_quick_workflow_produces_every_figure_and_table(finished, published):
     for n in range(1, 20):
         for ext in ("png", "pdf"):
@@ -102,7 +97,6 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
     assert data["A"].shape == (50, 50)  # weak (config): 2N + 2 states
 
 
-@SHARED_RUN
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
     """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
     artefact's git_revision never gets '+dirty' from the workflow's own writes."""
@@ -112,12 +106,10 @@ def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
     assert (finished / "results/tables/summary.md").stat().st_size > 1000
 
 
-@SHARED_RUN
 def test_noop_rerun(finished):
     assert planned_rules(snakemake(finished, "-n")) == {}
 
 
-@SHARED_RUN
 def test_changing_the_lqr_weight_reruns_only_what_depends_on_it(finished):
     config = with_config(finished, lambda c: c["lqr"].__setitem__("r", 100.0))
     rules = planned_rules(snakemake(finished, "-n", config=config))
@@ -125,14 +117,12 @@ def test_changing_the_lqr_weight_reruns_only_what_depends_on_it(finished):
     assert not {"model", "open_loop_bound", "lqr_sweep", "linsim_open_loop", "lqe"} & set(rules)
 
 
-@SHARED_RUN
 def test_changing_the_reynolds_number_rebuilds_the_models(finished):
     config = with_config(finished, lambda c: c["case"].__setitem__("reynolds", 4000.0))
     rules = planned_rules(snakemake(finished, "-n", config=config))
     assert rules["model"] == len({12, 16, 24})
 
 
-@SHARED_RUN
 def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     config = with_config(finished, lambda c: c["cfd"]["grid"].__setitem__("ny", 28))
     rules = planned_rules(snakemake(finished, "-n", config=config))
@@ -144,7 +134,6 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
     assert set(rules) <= allowed, set(rules) - allowed
 
 
-@SHARED_RUN
 def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, published):
     """Issue 11 items 2 and 5: uncertainties from the studies in the workflow."""
     with open(finished / "results/tables/table3.csv") as f:
@@ -169,7 +158,6 @@ def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, pu
     assert len(convergence) == 1 + 2 * (n_fields - 2 + len(published["table3"]))
 
 
-@SHARED_RUN
 def test_report_has_every_figure_with_its_caption(finished):
     result = snakemake(finished, "--report", "results/report.html")
     assert result.returncode == 0, result.stderr[-3000:]

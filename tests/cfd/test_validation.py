@@ -42,6 +42,7 @@ def run(tmp_path, name, fields, controller, t_end):
     return data
 
 
+@pytest.mark.slow
 def test_open_loop_small_amplitude_matches_the_linear_bound(setup, tmp_path):
     m, ol, _, _, est, E0 = setup
     grid = make_grid(64, 16, 2.044, stretching=2.0)
@@ -54,6 +55,7 @@ def test_open_loop_small_amplitude_matches_the_linear_bound(setup, tmp_path):
     assert data["E_other"][i] < 1e-3 * data["E_mesh"][i]  # linear regime: one wavenumber
 
 
+@pytest.mark.slow
 def test_lqr_small_amplitude_and_state_energy(setup, tmp_path):
     m, _, reg, cl, _, E0 = setup
     grid = make_grid(64, 16, 2.044, stretching=2.0)
@@ -65,6 +67,7 @@ def test_lqr_small_amplitude_and_state_energy(setup, tmp_path):
     assert data["E_states"][i] == pytest.approx(data["E_mesh"][i], rel=3e-3)
 
 
+@pytest.mark.slow
 def test_lqg_small_amplitude_matches_the_linear_lqg(setup, tmp_path):
     m, _, reg, cl, est, E0 = setup
     grid = make_grid(64, 16, 2.044, stretching=2.0)

@@ -10,9 +10,13 @@ the few targets it needs, with a short CFD run.
 from __future__ import annotations
 
 import os
+import resource
+import shlex
 import shutil
 import signal
 import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,8 +30,7 @@ from poiseuille_control.h5store import MARK
 
 from ..test_workflow import SNAKEMAKE, copy_workflow
 
-# every test shares one run: all on one xdist worker (`make test`: --dist loadgroup)
-pytestmark = [pytest.mark.e2e, pytest.mark.xdist_group("faults.clean")]
+pytestmark = pytest.mark.e2e
 
 HOOKS = Path(__file__).with_name("hooks")
 MODEL = "results/models/N24.h5"
@@ -39,17 +42,49 @@ CHECKPOINT = f"{CFD}.checkpoint.h5"
 CONFIG = "config/faults.yaml"
 
 
-def run(work: Path, *args: str, config: str = CONFIG, background: bool = False,
-        **faults: str):
-    """Snakemake in ``work``; ``faults`` are FAULT_* variables for the hooks."""
+def environment(**faults: str) -> dict[str, str]:
+    """The tests' environment with the hooks on PYTHONPATH; ``faults`` are FAULT_* variables."""
     path = os.pathsep.join(filter(None, [str(HOOKS), os.environ.get("PYTHONPATH")]))
     env = os.environ | {"PYTHONPATH": path, "OPENBLAS_NUM_THREADS": "1"}
-    env |= {f"FAULT_{key.upper()}": value for key, value in faults.items()}
+    return env | {f"FAULT_{key.upper()}": value for key, value in faults.items()}
+
+
+def run(work: Path, *args: str, config: str = CONFIG, background: bool = False,
+        file_size_limit: int | None = None, **faults: str):
+    """Snakemake in ``work``; ``faults`` are FAULT_* variables for the hooks;
+    ``file_size_limit`` is `ulimit -f` (in bytes) for the whole run."""
+    env = environment(**faults)
     cmd = [str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config]
     if background:
         return subprocess.Popen(cmd, cwd=work, env=env, start_new_session=True,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=600)
+
+    def limit():
+        if file_size_limit is not None:
+            resource.setrlimit(resource.RLIMIT_FSIZE, (file_size_limit, file_size_limit))
+
+    return subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=600,
+                          preexec_fn=limit)
+
+
+def verify(work: Path, *args: str) -> subprocess.CompletedProcess:
+    """`python -m poiseuille_control verify results ...` in ``work`` (as `make` runs it)."""
+    cmd = [sys.executable, "-m", "poiseuille_control", "verify", "results", *args,
+           "--configfile", CONFIG]
+    return subprocess.run(cmd, cwd=work, env=environment(), capture_output=True, text=True,
+                          timeout=600)
+
+
+def follow(work: Path, remedy: str) -> None:
+    """Run the command a printed remedy names (the text in backquotes, or after ': ')."""
+    command = remedy.split("`")[1] if "`" in remedy else remedy.rsplit(": ", 1)[1]
+    command = command.replace("<the run's config>", CONFIG)
+    argv = shlex.split(command)
+    if argv[0] == "python":
+        argv[0] = sys.executable
+    result = subprocess.run(argv, cwd=work, env=environment(), capture_output=True, text=True,
+                            timeout=600)
+    assert result.returncode == 0, (command, result.stdout, result.stderr[-3000:])
 
 
 def succeeded(result: subprocess.CompletedProcess) -> subprocess.CompletedProcess:
@@ -128,10 +163,11 @@ def clean(tmp_path_factory) -> Path:
     return work
 
 
-def copy_of(work: Path, tmp_path: Path, keep: tuple[str, ...] | None = ()) -> Path:
+def copy_of(work: Path, tmp_path: Path, keep: tuple[str, ...] | None = (),
+            folder: str = "copy") -> Path:
     """A copy of a run with only the HDF5 files ``keep`` (all if None), mtimes kept."""
-    shutil.copytree(work.parent, tmp_path / "copy", symlinks=True)
-    copy = tmp_path / "copy" / work.name
+    shutil.copytree(work.parent, tmp_path / folder, symlinks=True)
+    copy = tmp_path / folder / work.name
     for path in (copy / "results").rglob("*.h5"):
         if keep is not None and str(path.relative_to(copy)) not in keep:
             path.unlink()
@@ -209,16 +245,105 @@ def _random_bytes_in_the_gain(path: Path) -> None:
     ],
     ids=["truncated", "corrupted"],
 )
-def test_damaged_artefact_is_refused_in_one_line_and_rebuilt_after_deleting_it(
+def test_damaged_artefact_is_refused_in_one_line_and_its_remedy_repairs_it(
         clean, tmp_path, damage, damaged, target, problem):
     work = copy_of(clean, tmp_path, (MODEL, LQR))
     damage(work / damaged)
     line = refusal(work, run(work, target))
-    assert f"{damaged} {problem}" in line and "delete it and rerun" in line
-    (work / damaged).unlink()
+    assert f"{damaged} {problem}" in line and ": repair with `python -m poiseuille_control" in line
+    follow(work, line)
     succeeded(run(work, target))
     for artefact in (damaged, target):
         assert seal(work, artefact) == seal(clean, artefact)
+
+
+def _keeping_the_mtime(damage):
+    def damage_quietly(path: Path) -> None:
+        stat = path.stat()
+        damage(path)
+        os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+    return damage_quietly
+
+
+def test_damage_no_rerun_sees_is_found_by_verify_and_repaired(clean, tmp_path):
+    """Bytes changed with the mtime kept, and an intermediate deleted while what was made
+    from it is up to date: a rerun changes nothing, the verify pass (the last step of
+    `make paper`/`quick`/`studies`) names both, and its remedy rebuilds them."""
+    work = copy_of(clean, tmp_path, keep=None)
+    _keeping_the_mtime(_random_bytes_in_the_gain)(work / LQR)
+    (work / MODEL).unlink()
+    succeeded(run(work, CFD))
+    assert not (work / MODEL).exists()  # nothing needs it, so Snakemake does not rebuild it
+    found = verify(work)
+    assert found.returncode == 1
+    assert [line.split(" (")[0] for line in found.stdout.splitlines()] == [
+        f"{MODEL} is missing", f"{LQR} is corrupt"]
+    [remedy] = found.stderr.splitlines()
+    follow(work, remedy)
+    succeeded(run(work, CFD))
+    for artefact in (MODEL, LQR, LQR_BOUND, CFD):
+        assert seal(work, artefact) == seal(clean, artefact)
+    assert verify(work).returncode == 0 and leftovers(work) == []
+
+
+def test_a_write_failure_names_the_file_and_its_remedy_restores_it(clean, tmp_path):
+    """`ulimit -f` (EFBIG) while a finished artefact is rebuilt: Snakemake has removed the
+    earlier version before the job, so the remedy must rebuild it."""
+    work = copy_of(clean, tmp_path, keep=None)
+    line = refusal(work, run(work, LQR, "--forcerun", MODEL, file_size_limit=64 * 1024))
+    assert line.startswith(f"error: rule model: cannot write {MODEL}: File too large: make "
+                           "room, then repair with `")
+    assert not (work / MODEL).exists() and leftovers(work) == []
+    follow(work, line)
+    succeeded(run(work, CFD))
+    for artefact in (MODEL, LQR, CFD):
+        assert seal(work, artefact) == seal(clean, artefact)
+
+
+def test_a_checkout_under_a_folder_with_a_space_runs(clean, tmp_path):
+    work = copy_of(clean, tmp_path, keep=(MODEL, LQR), folder="my results")
+    succeeded(run(work, LQR_BOUND))
+    assert seal(work, LQR_BOUND) == seal(clean, LQR_BOUND)
+    # ... but a Python under such a folder is refused at start, in one line naming it
+    venv = tmp_path / "my venv"
+    venv.symlink_to(Path(sys.executable).parents[1], target_is_directory=True)
+    python = venv / "bin" / Path(sys.executable).name
+    result = subprocess.run([str(python), "-m", "snakemake", "-n", "--cores", "1",
+                             "--configfile", CONFIG], cwd=work, env=environment(),
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode != 0 and "Traceback" not in result.stderr
+    assert result.stderr.strip().splitlines()[-1].startswith(
+        f"error: the Python interpreter {str(python)!r} has a space in its path")
+
+
+def test_a_results_folder_that_cannot_be_written_is_one_line(clean):
+    """As a user without write permission (root writes anywhere: the test drops to nobody)."""
+    world = Path(tempfile.mkdtemp(prefix="faults-readonly-"))
+    try:
+        world.chmod(0o755)
+        work = copy_of(clean, world, keep=(MODEL,))
+        user = []
+        if os.geteuid() == 0:
+            for path in [world, *world.rglob("*")]:  # world: HOME, for Snakemake's cache
+                if "results" not in path.relative_to(world).parts:
+                    os.chown(path, 65534, 65534, follow_symlinks=False)
+            user = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"]
+        for path in [work / "results", *(work / "results").rglob("*")]:
+            if path.is_dir():
+                path.chmod(0o555)
+        result = subprocess.run(
+            [*user, str(SNAKEMAKE), LQR, "--cores", "1", "--configfile", CONFIG], cwd=work,
+            env=environment() | {"HOME": str(world)}, capture_output=True, text=True,
+            timeout=300)
+        assert result.returncode != 0 and "Traceback" not in result.stderr
+        assert result.stderr.strip().splitlines()[-1].startswith("error: results")
+        assert "is not writable: make it writable" in result.stderr
+    finally:
+        for path in world.rglob("*"):
+            if path.is_dir() and not path.is_symlink():
+                path.chmod(0o755)
+        shutil.rmtree(world)
 
 
 def test_stale_checkpoint_after_a_config_change_is_not_resumed(killed_cfd, clean, tmp_path):
@@ -250,7 +375,7 @@ def test_a_second_concurrent_run_is_refused_by_the_lock(clean, tmp_path):
 def test_full_disk_is_refused_in_one_line_and_leaves_nothing(clean, tmp_path):
     work = copy_of(clean, tmp_path)
     line = refusal(work, run(work, MODEL, enospc="N24.h5"))
-    assert "No space left on device" in line and ".N24.h5.tmp" in line
+    assert line.startswith(f"error: rule model: cannot write {MODEL}: No space left on device")
     assert not (work / MODEL).exists() and leftovers(work) == []
     succeeded(run(work, MODEL))
     assert seal(work, MODEL) == seal(clean, MODEL)
