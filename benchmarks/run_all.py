@@ -7,6 +7,7 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 
-for script in ("bench_linear.py", "bench_cfd.py", "bench_studies.py", "stage_times.py"):
+for script in ("bench_linear.py", "bench_cfd.py", "bench_studies.py", "stage_times.py",
+               "bench_verify.py"):
     print(f"== {script}", flush=True)
     subprocess.run([sys.executable, str(HERE / script)], check=True)
