@@ -98,10 +98,11 @@ studies:                     # beyond the paper: `make studies` (not part of `ma
   min_growth:                # feedback designed for theta (docs/min_growth.md)
     order: 10                # reduced design model; every gain is evaluated on the full model
     N: 40                    # trade-off and convergence: theta_LQR converged to 1e-8 by N = 40
+    r: [2, 8, 32, 128, 512, 2048, 8192]   # LQR weights of the trade-off (every other of fig. 1)
     mu: [0.1, 0.3, 1.0, 3.0, 10.0]   # LMI input bounds of the trade-off
     orders: [6, 10, 16]      # convergence in the reduced order (at N)
     N_values: [30, 40, 60]   # convergence in N (at order)
     map_N: 32                # unavoidable-rate map over the growth map's grid
     cfd:                     # non-linear runs of the min-growth loops (production grid, dt)
       runs: [1, 5625, 10000]
-      t_end: 2000.0
+      t_end: 2100.0          # past t = 2000, a whole number of steps at each dt: 1, 1.5, 2

@@ -88,12 +88,13 @@ studies:
     dt: 1.0
     t_end: 600.0
   min_growth:
-    order: 6
-    N: 16
+    order: 4
+    N: 12
+    r: [8, 128]
     mu: [1.0]
-    orders: [4, 6]
-    N_values: [12, 16]
-    map_N: 16
+    orders: [3, 4]
+    N_values: [10, 12]
+    map_N: 12
     cfd:
       runs: [10000]
       t_end: 600.0

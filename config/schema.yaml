@@ -225,10 +225,15 @@ properties:
       min_growth:
         type: object
         additionalProperties: false
-        required: [order, N, mu, orders, N_values, map_N, cfd]
+        required: [order, N, r, mu, orders, N_values, map_N, cfd]
         properties:
           order: {type: integer, minimum: 2}
           N: {$ref: "#/definitions/N"}
+          r:
+            type: array
+            items: {$ref: "#/definitions/positive"}
+            minItems: 2
+            uniqueItems: true
           mu:
             type: array
             items: {$ref: "#/definitions/positive"}

@@ -102,13 +102,6 @@ def test_changing_the_beta_axis_reruns_every_row_but_no_other_study(studied):
                 "min_growth_cfd_run", "min_growth_tradeoff_point"} & set(rules)
 
 
-def test_bad_studies_config_is_one_line(studied):
-    config = with_config(studied, lambda c: c["studies"]["maps"]["alpha"].update(num=0))
-    result = snakemake(studied, "studies", "-n", config=config)
-    assert result.returncode != 0
-    assert "config error: studies.maps.alpha.num" in result.stderr
-
-
 def test_report_has_the_study_figures_with_their_N(studied):
     result = snakemake(studied, "studies", "--report", "results/studies/report.html")
     assert result.returncode == 0, result.stderr[-3000:]

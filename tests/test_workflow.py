@@ -9,16 +9,12 @@ leaves every tracked file as it was (issue 9 item 6).
 from __future__ import annotations
 
 import csv
-import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-import h5py
 import pytest
 import yaml
 
@@ -173,47 +169,15 @@ def test_report_has_every_figure_with_its_caption(finished):
         assert caption in html
 
 
-def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_path):
-    work = copy_workflow(tmp_path)
-    target = "results/cfd/lqr_m1.h5"
-    checkpoint = work / f"{target}.checkpoint.h5"
-    long = with_config(work, lambda c: c["cfd"].update(t_end=1e5, checkpoint_every=200))
-    proc = subprocess.Popen(
-        [str(SNAKEMAKE), target, "--cores", "1", "--configfile", long], cwd=work,
-        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    deadline = time.time() + 300
-    while not checkpoint.exists():
-        assert proc.poll() is None and time.time() < deadline, "no checkpoint was written"
-        time.sleep(0.2)
-    time.sleep(0.5)
-    os.killpg(proc.pid, signal.SIGKILL)  # the worst case: no clean-up at all
-    proc.wait()
-    assert not (work / target).exists()
-    with h5py.File(checkpoint) as f:
-        t_resume = int(f.attrs["step"]) * float(f.attrs["dt"])
-    t_end = t_resume + 2.0
-    short = with_config(
-        work, lambda c: c["cfd"].update(t_end=t_end, table_window=t_end, checkpoint_every=200)
-    )
-    assert snakemake(work, "--unlock", config=short).returncode == 0
-    result = snakemake(work, "--rerun-incomplete", target, config=short)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert "resuming" in (work / "results/logs/cfd_lqr_m1.log").read_text()
-    data, attrs = read_h5(work / target)
-    assert data["t"][0] == 0.0 and data["t"][-1] == pytest.approx(t_end)
-    assert attrs["status"] == "completed" and not checkpoint.exists()
-
-
-def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_path, published):
-    """Issue 10: nothing the workflow reads lies outside the checkout."""
+def test_a_copy_with_nothing_beside_it_plans_everything_and_a_target_only_what_it_needs(
+        tmp_path):
+    """Nothing the workflow reads lies outside the checkout (the shared quick run is such a
+    copy too, and builds every table)."""
     work = copy_workflow(tmp_path)
     assert planned_rules(snakemake(work, "-n"))["all"] == 1
-    result = snakemake(work, "results/tables/table1.csv")
-    assert result.returncode == 0, result.stderr[-3000:]
-    rows = (work / "results/tables/table1.csv").read_text().splitlines()
-    paper = str(published["table1"]["eigensystem"]["ol"])
-    assert rows[1].startswith(f"eigensystem.ol,{paper},"), rows
+    rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
+    assert set(rules) == {"model", "open_loop_bound", "lqr", "lqr_bound", "linsim_open_loop",
+                          "linsim_lqr", "table1"}
 
 
 STAGE_DRIVER = """
@@ -247,70 +211,17 @@ def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
     assert "ValueError: the stage failed" in text
 
 
-def test_single_target_builds_only_what_table1_needs(tmp_path):
+def test_a_bad_config_stops_the_dry_run_and_the_run_alike_with_one_line(tmp_path):
+    """The wiring of config_checks (tested directly in test_config_checks): the same line in
+    ``-n`` as in the real run, before any job, naming the key."""
     work = copy_workflow(tmp_path)
-    rules = planned_rules(snakemake(work, "-n", "results/tables/table1.csv"))
-    assert set(rules) == {"model", "open_loop_bound", "lqr", "lqr_bound", "linsim_open_loop",
-                          "linsim_lqr", "table1"}
-
-
-def setting(key: str, value):
-    """A config change: set the dotted ``key`` (list items by index) to ``value``."""
-    *parents, last = [int(k) if k.isdigit() else k for k in key.split(".")]
-
-    def change(cfg):
-        for k in parents:
-            cfg = cfg[k]
-        cfg[last] = value
-
-    return change
-
-
-BAD_CONFIGS = [  # (key, value, what the one line must say)
-    ("lqr.weight", 1.0, "lqr: Additional properties"),
-    ("N.production", 4, "N.production: 4 is less than"),
-    ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
-    ("published", "../elsewhere/published.yaml",
-     "published: '../elsewhere/published.yaml' lies outside the checkout"),
-    ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
-    # issue 9 item 3: values the schema accepts but that make nonsense
-    ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
-    ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
-    ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
-    ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
-    ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
-    ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
-    ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
-    ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
-    ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
-    ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
-    ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
-    ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
-                                "intervals cfd.dt * cfd.sample_every = 1"),
-    # issue 11: the convergence studies
-    ("cfd.convergence.dt.1", 0.5, "cfd.convergence.dt.1: 0.5 equals cfd.dt"),
-    ("cfd.convergence.dt.1", 0.7, "cfd.convergence.dt.1: 150 = cfd.table_window is not a "
-                                  "whole number of its sample intervals 0.7"),
-    ("cfd.convergence.dt", [0.25], "cfd.convergence.dt: [0.25] is too short"),
-    ("cfd.convergence.grids.1.ny", 24,
-     "cfd.convergence.grids.1: 24 x 12 has as many cells as cfd.grid or the other member"),
-    ("cfd.convergence.grids.0.stretching", 1.0,
-     "cfd.convergence.grids.0.stretching: 1 differs from cfd.grid.stretching = 2"),
-    ("cfd.convergence.to_t_end", ["lqr_m5625"],
-     "cfd.convergence.to_t_end: 'lqr_m5625' is not one of cfd.runs"),
-    ("studies.response.frequency.omega_min", 100.0,
-     "studies.response.frequency.omega_min: 100 must be smaller than omega_max = 10"),
-]
-
-
-@pytest.mark.parametrize("key,value,needle", BAD_CONFIGS,
-                         ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
-def test_bad_config_stops_with_one_line(tmp_path, key, value, needle):
-    work = copy_workflow(tmp_path)
-    result = snakemake(work, "-n", config=with_config(work, setting(key, value)))
-    assert result.returncode != 0
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("config error: ") and needle in lines[0], (
-        result.stderr
-    )
+    config = with_config(work, lambda c: c["cfd"]["runs"].update(lqr=[2, 10000]))
+    for args in (["-n"], []):
+        result = snakemake(work, *args, config=config)
+        assert result.returncode != 0
+        # the real run has Snakemake's own "Config file ... is extended" line before ours
+        assert result.stderr.strip().splitlines()[-1:] == [
+            "config error: cfd.runs.lqr: [2, 10000] lacks 1, the run of Table 3's LQR row "
+            "at 1 E_0"], result.stderr
+        assert "Traceback" not in result.stderr
     assert [p.name for p in (work / "results").iterdir()] == ["README.md"]

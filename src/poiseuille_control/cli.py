@@ -1,5 +1,5 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs,optimal,response,min-growth} ...``
-(section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal,response,min-growth,
+verify} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
@@ -7,7 +7,8 @@ residual threshold (sections 6.1-6.2), numerical overflow, or running out of mem
 N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
 50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
 output goes away (``... | head``) the command stops quietly with status 141, as a shell
-tool killed by SIGPIPE does.
+tool killed by SIGPIPE does; any other output failure (full disk, closed stdout) is one line
+and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
 """
 
 from __future__ import annotations
@@ -15,21 +16,21 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from collections.abc import Sequence
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from . import verify
 from .bounds import closed_loop_bound, open_loop_bound
 from .convergence import refinement_study
 from .min_growth import DEFAULT_ORDER
 from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import lqr
+from .terminal import OneLineErrorParser, emit
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
-EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, what a shell reports for `seq 1e9 | head`
 
 
 def _finite_float(name: str):
@@ -90,13 +91,6 @@ def _flow_arguments(parser: argparse.ArgumentParser) -> None:
                              "boundary condition in the states (LQR converges like N^-2)")
 
 
-class OneLineErrorParser(argparse.ArgumentParser):
-    """Report a usage error as a single line on stderr (no usage dump), exit status 2."""
-
-    def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineErrorParser(
         prog="poiseuille-control",
@@ -114,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_optimal_parser(sub)
     _add_min_growth_parser(sub)
     _add_response_parser(sub)
+    verify.add_parser(sub)
     return parser
 
 
@@ -316,6 +311,8 @@ def _response(args: argparse.Namespace) -> dict:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.command == "verify":
+        return verify.run(parser.prog, args)
     try:
         with threadpool_limits(1):
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
@@ -326,16 +323,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog}: interrupted\n")
-    try:
-        for line in _lines(args, result):
-            print(line)
-        sys.stdout.flush()  # a broken pipe shows here, not at interpreter exit
-    except BrokenPipeError:
-        # The reader has gone (`| head`): not an error of ours. Point stdout at /dev/null so
-        # the interpreter's final flush does not raise again.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_BROKEN_PIPE
-    return 0
+    return emit(parser.prog, _lines(args, result))
 
 
 if __name__ == "__main__":

@@ -63,7 +63,7 @@ rule min_growth_tradeoff_point:
 
 rule min_growth_tradeoff:
     input:
-        points=[f"{MGR}/tradeoff/r{number_label(r)}.h5" for r in config["lqr"]["r_sweep"]],
+        points=[f"{MGR}/tradeoff/r{number_label(r)}.h5" for r in MG["r"]],
     output:
         output=f"{MGR}/tradeoff.h5",
         csv=f"{MGR}/tradeoff.csv",
@@ -235,7 +235,7 @@ rule beyond_table3:
         "../scripts/stage.py"
 
 
-MG_LQG = run_name("lqg", 10000)
+MG_LQG = run_name("lqg", max(MG_CFD["runs"]))  # config_checks: it is in cfd.runs
 MG_FIGURES = {
     "study_min_growth_tradeoff": ("min_growth_tradeoff", {"tradeoff": f"{MGR}/tradeoff.h5"}),
     "study_unavoidable_rate": (

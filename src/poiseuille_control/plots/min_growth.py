@@ -20,7 +20,7 @@ def tradeoff_figure(data: dict, stem) -> None:
     d = data["tradeoff"]
     family = np.array(_text(d["family"]))
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
-    styles = {"LQR": ("o-", "C0", "LQR, r = 2 … 16384"),
+    styles = {"LQR": ("o-", "C0", "LQR over r"),
               "MinGrowth": ("s-", "C3", "min-growth, refined from LQR(r)"),
               "LMI": ("^", "C2", "reduced LMI, input bound μ (true θ)")}
     for name, (marker, color, label) in styles.items():
