@@ -268,6 +268,48 @@ def test_paper_and_internal_bases_are_the_same_system():
     np.testing.assert_allclose(m.C @ m.to_paper, m.C_internal, rtol=1e-10, atol=1e-10)
 
 
+def test_loops_are_the_same_system_in_either_basis():
+    """A - BK, A - LC and the LQG block: the internal-basis matrices are the paper-basis
+    ones in the coordinates x = to_paper x_internal, and the LQG block has A - BK, A - LC."""
+    m = paper_model(16)
+    n, p = m.layout.size, m.C.shape[0]
+    K = RNG.standard_normal((2, n)) + 1j * RNG.standard_normal((2, n))
+    L = RNG.standard_normal((n, p)) + 1j * RNG.standard_normal((n, p))
+
+    def in_paper(M, blocks=1):
+        T = np.kron(np.eye(blocks), m.to_paper)
+        return T @ M @ np.linalg.inv(T)
+
+    for internal, paper, blocks in (
+        (m.closed_loop(K), m.closed_loop(K, basis="paper"), 1),
+        (m.estimator_error(L), m.estimator_error(L, basis="paper"), 1),
+        (m.estimator_loop(L, K), m.estimator_loop(L, K, basis="paper"), 2),
+    ):
+        np.testing.assert_allclose(in_paper(internal, blocks), paper,
+                                   atol=1e-8 * abs(paper).max())
+    M = m.estimator_loop(L, K, basis="paper")
+    # in [x; e] coordinates, e = x - x_hat, the loop is block triangular (separation, eq. 18)
+    T = np.block([[np.eye(n), np.zeros((n, n))], [np.eye(n), -np.eye(n)]])
+    Me = T @ M @ T
+    np.testing.assert_allclose(Me[n:, :n], 0, atol=1e-8 * abs(M).max())
+    np.testing.assert_allclose(Me[:n, :n], m.closed_loop(K, basis="paper"),
+                               atol=1e-8 * abs(M).max())
+    np.testing.assert_allclose(Me[n:, n:], m.estimator_error(L, basis="paper"),
+                               atol=1e-8 * abs(M).max())
+    with pytest.raises(ValueError, match="basis must be"):
+        m.closed_loop(K, basis="chebyshev")
+
+
+def test_bound_system_is_the_velocity_form_open_loop_and_every_state_with_control():
+    m = paper_model(16)
+    A, states = m.bound_system()
+    assert states == m.layout.interior and A.shape == (m.layout.size - 2,) * 2
+    K = np.ones((2, m.layout.size))
+    A, states = m.bound_system(K)
+    assert states == slice(0, m.layout.size)
+    np.testing.assert_array_equal(A, m.closed_loop(K))
+
+
 @pytest.mark.parametrize("discretisation,n_v", [("weak", 21), ("galerkin", 19)])
 def test_collocation_transform(discretisation, n_v):
     """X_cp omits the points whose values the built-in BCs fix (none with weak)."""

@@ -19,7 +19,6 @@ from poiseuille_control.artefacts import read_h5, write_h5
 from poiseuille_control.bounds import closed_loop_bound, open_loop_bound
 from poiseuille_control.cli import main
 from poiseuille_control.energy import energy_factor
-from poiseuille_control.linsim import estimator_loop_matrix
 from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqr, solve_care
 
@@ -248,7 +247,7 @@ def test_off_design_at_the_design_point_is_the_design():
     od = st.off_design(d, 5000.0, 1.0, 600.0, x0)
     assert od.lqr_theta == pytest.approx(closed_loop_bound(d.model, d.K_complex).theta,
                                          rel=1e-12)
-    M = estimator_loop_matrix(d.model, d.L_complex, d.K_complex)
+    M = d.model.estimator_loop(d.L_complex, d.K_complex)
     assert od.lqg_growth == pytest.approx(np.linalg.eigvals(M).real.max(), rel=1e-10)
     # the worst zero-estimate initial state grows at least as much as the paper's one
     assert 1.0 < od.lqg_peak <= od.lqg_theta
@@ -267,11 +266,11 @@ def test_stable_range_ends_are_roots_of_the_growth_rate():
     assert all(math.isnan(x) for x in st.stable_range(R, [1.0] * 4, 5000.0))
 
 
-def test_estimator_loop_matrix_needs_the_same_N():
+def test_estimator_loop_needs_the_same_N():
     d = _design()
     other = build_model(FlowParameters(0.0, 2.044, 3000.0, 24), "both", shear_stress=True)
     with pytest.raises(ValueError, match="plant N = 24 differs from design N = 20"):
-        estimator_loop_matrix(d.model, d.L_complex, d.K_complex, other)
+        d.model.estimator_loop(d.L_complex, d.K_complex, other)
 
 
 def test_lqr_fallback_solves_once_and_gives_the_same_gain():

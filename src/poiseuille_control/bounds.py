@@ -312,11 +312,18 @@ class FlowBound:
     transient: TransientBound
 
 
+def vorticity_peak_phase(eta: NDArray) -> NDArray:
+    """Unit factors that make each profile eta (last axis: y) real and positive where |eta|
+    peaks: the paper's phase convention for X_worst and eigenvectors (section 6.4).  The one
+    phase rule; a zero profile keeps its phase (factor 1)."""
+    eta = np.asarray(eta)
+    peak = np.take_along_axis(eta, np.argmax(np.abs(eta), axis=-1)[..., None], axis=-1)[..., 0]
+    return np.where(np.abs(peak) > 0, np.abs(peak) / np.where(peak == 0, 1, peak), 1.0)
+
+
 def _phase_vorticity_real(model, x: NDArray) -> NDArray:
     y = np.cos(np.linspace(0.0, np.pi, 801))
-    eta = model.profiles(x, y)["eta"]
-    peak = eta[np.argmax(np.abs(eta))]
-    return x * (abs(peak) / peak) if abs(peak) > 0 else x
+    return x * vorticity_peak_phase(model.profiles(x, y)["eta"])
 
 
 def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
@@ -335,8 +342,7 @@ def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
 
 def open_loop_bound(model) -> FlowBound:
     """theta_OL: control by velocity with the wall velocities held at zero (section 5.1)."""
-    sl = model.layout.interior
-    return flow_bound(model, model.A_velocity_internal, sl)
+    return flow_bound(model, *model.bound_system())
 
 
 def closed_loop_bound(model, K_complex: NDArray) -> FlowBound:
@@ -344,4 +350,4 @@ def closed_loop_bound(model, K_complex: NDArray) -> FlowBound:
 
     ``K_complex`` acts on the complex paper states (see ``Regulator.K_complex``).
     """
-    return flow_bound(model, model.closed_loop(K_complex), slice(0, model.layout.size))
+    return flow_bound(model, *model.bound_system(K_complex))

@@ -155,7 +155,7 @@ def _bound(args: argparse.Namespace) -> dict:
 
 def _eigs(args: argparse.Namespace) -> dict:
     model = _model(args)
-    eig = np.linalg.eigvals(model.A_velocity_internal)
+    eig = np.linalg.eigvals(model.bound_system()[0])
     eig = eig[np.argsort(-eig.real, kind="stable")]
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
 

@@ -43,9 +43,9 @@ def _energy(S: NDArray, states: NDArray) -> NDArray:
 def simulate_open_loop(model: PlantModel, x0: NDArray, dt: float, t_end: float) -> dict:
     """Plant with the wall velocities held at zero (figure 8); x0 a paper state."""
     times, n_steps = _times(dt, t_end)
-    sl = model.layout.interior
+    A, sl = model.bound_system()
     x0_int = (model.from_paper @ x0)[sl]
-    states = propagate(model.A_velocity_internal, x0_int, dt, n_steps)
+    states = propagate(A, x0_int, dt, n_steps)
     S = energy_factor(model, "internal")[:, sl]
     return {"t": times, "E": _energy(S, states)}
 
@@ -61,7 +61,7 @@ def simulate_state_feedback(
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
-    K_int = K_complex @ model.to_paper
+    K_int = model.gain(K_complex)
     wall = model.layout.wall
     # augment with the integrals of the wall velocities: d/dt q = [v_u, v_l]
     M = np.zeros((n + 2, n + 2), dtype=complex)
@@ -79,44 +79,13 @@ def simulate_state_feedback(
     }
 
 
-def estimator_loop_matrix(
-    model: PlantModel,
-    L_complex: NDArray,
-    K_complex: NDArray | None = None,
-    plant: PlantModel | None = None,
-) -> NDArray:
-    """System matrix of [x; x_hat] for the plant with an LQE (eq. 12) or LQG (eq. 17) loop.
-
-    The estimator runs on ``model`` (the design); the plant is ``plant`` (default: the same
-    model), measured through its own C:
-
-        dx/dt     = A_p x - B_p K x_hat
-        dx_hat/dt = L C_p x + (A - B K - L C) x_hat
-
-    K None: open loop (the plant's wall velocities stay zero).  Internal basis; the paper
-    states of ``plant`` and ``model`` must mean the same (same N).
-    """
-    plant = model if plant is None else plant
-    if plant.params.N != model.params.N:
-        raise ValueError(f"plant N = {plant.params.N} differs from design N = {model.params.N}")
-    n = model.layout.size
-    zero = np.zeros((n, n))
-    BK_plant = zero if K_complex is None else plant.feedback_internal(K_complex)
-    BK = zero if K_complex is None else model.feedback_internal(K_complex)
-    L_int = model.from_paper @ L_complex
-    return np.block([
-        [plant.A_internal, -BK_plant],
-        [L_int @ plant.C_internal, model.estimator_error(L_complex) - BK],
-    ])
-
-
 def separated_loop_matrix(model: PlantModel, L_complex: NDArray,
                           K_complex: NDArray | None = None) -> NDArray:
     """System matrix of [x; e], e = x - x_hat, for plant = design (eq. 18, separation):
 
         dx/dt = (A - B K) x + B K e,     de/dt = (A - L C) e.
 
-    The same loop as :func:`estimator_loop_matrix`, in coordinates where the error is a state
+    The same loop as :meth:`PlantModel.estimator_loop`, in coordinates where the error is a state
     rather than the difference of two large ones: the large L C then acts on e alone, so the
     error energy and the estimate keep full relative accuracy.
     """

@@ -324,21 +324,87 @@ class PlantModel:
         sl = self.layout.interior
         return self.A_internal[sl, sl]
 
+    def _system(self, basis: str) -> tuple[NDArray, NDArray, NDArray]:
+        if basis == "internal":
+            return self.A_internal, self.B_internal, self.C_internal
+        if basis == "paper":
+            return self.A, self.B, self.C
+        raise ValueError(f"basis must be 'internal' or 'paper', got {basis!r}")
+
+    def gain(self, K_complex: NDArray, basis: str = "internal") -> NDArray[np.complex128]:
+        """A state-feedback gain on the complex paper states (``Regulator.K_complex``) as it
+        acts on the states of ``basis``: u = -K x = -(K to_paper) x_internal.  The one place
+        a gain changes basis."""
+        self._system(basis)
+        K = np.asarray(K_complex)
+        return K @ self.to_paper if basis == "internal" else K
+
+    def injection(self, L_complex: NDArray, basis: str = "internal") -> NDArray[np.complex128]:
+        """An estimator gain on the complex paper states (``Estimator.L_complex``) as it acts
+        on the states of ``basis``: L_internal = from_paper L."""
+        self._system(basis)
+        L = np.asarray(L_complex)
+        return self.from_paper @ L if basis == "internal" else L
+
     def feedback_internal(self, K_complex: NDArray) -> NDArray[np.complex128]:
         """B K in the internal basis for a gain K acting on the complex paper states."""
-        return self.B_internal @ (np.asarray(K_complex) @ self.to_paper)
+        return self.B_internal @ self.gain(K_complex)
 
     def injection_internal(self, L_complex: NDArray) -> NDArray[np.complex128]:
         """L C in the internal basis for an estimator gain L of the complex paper states."""
-        return (self.from_paper @ np.asarray(L_complex)) @ self.C_internal
+        return self.injection(L_complex) @ self.C_internal
 
-    def closed_loop(self, K_complex: NDArray) -> NDArray[np.complex128]:
-        """A - B K (eq. 8), internal basis: the one place the state-feedback loop is built."""
-        return self.A_internal - self.feedback_internal(K_complex)
+    def closed_loop(self, K_complex: NDArray, basis: str = "internal") -> NDArray[np.complex128]:
+        """A - B K (eq. 8): the one place the state-feedback loop is built (internal basis,
+        or the paper's states with ``basis="paper"``)."""
+        A, B, _ = self._system(basis)
+        return A - B @ self.gain(K_complex, basis)
 
-    def estimator_error(self, L_complex: NDArray) -> NDArray[np.complex128]:
-        """A - L C (eq. 18), internal basis: the estimator error dynamics (poles of the LQE)."""
-        return self.A_internal - self.injection_internal(L_complex)
+    def estimator_error(self, L_complex: NDArray, basis: str = "internal"
+                        ) -> NDArray[np.complex128]:
+        """A - L C (eq. 18): the estimator error dynamics, whose eigenvalues are the LQE's
+        poles (internal basis, or the paper's states with ``basis="paper"``)."""
+        A, _, C = self._system(basis)
+        return A - self.injection(L_complex, basis) @ C
+
+    def estimator_loop(self, L_complex: NDArray, K_complex: NDArray | None = None,
+                       plant: PlantModel | None = None, basis: str = "internal"
+                       ) -> NDArray[np.complex128]:
+        """System matrix of [x; x_hat] for a plant with an LQE (eq. 12) or LQG (eq. 17) loop.
+
+        The estimator is this model (the design); the plant is ``plant`` (default: the same
+        model), measured through its own C:
+
+            dx/dt     = A_p x - B_p K x_hat
+            dx_hat/dt = L C_p x + (A - B K - L C) x_hat
+
+        K None: open loop (the plant's wall velocities stay zero).  The paper states of
+        ``plant`` and of this model must mean the same (same N).
+        """
+        plant = self if plant is None else plant
+        if plant.params.N != self.params.N:
+            raise ValueError(f"plant N = {plant.params.N} differs from design N = "
+                             f"{self.params.N}")
+        A_p, B_p, C_p = plant._system(basis)
+        n = self.layout.size
+        if K_complex is None:
+            BK_plant = BK = np.zeros((n, n))
+        else:
+            BK_plant = B_p @ plant.gain(K_complex, basis)
+            BK = self._system(basis)[1] @ self.gain(K_complex, basis)
+        L = self.injection(L_complex, basis)
+        return np.block([[A_p, -BK_plant], [L @ C_p, self.estimator_error(L_complex, basis) - BK]])
+
+    def bound_system(self, K_complex: NDArray | None = None) -> tuple[NDArray, slice]:
+        """The system whose transient bound and modes we take, and the states it acts on.
+
+        Open loop (``K_complex`` None): the control-by-velocity form with the wall velocities
+        held at zero, on the interior states (section 5.1); LQR: A - B K on all states, the
+        walls included (eq. 8).  Internal basis.
+        """
+        if K_complex is None:
+            return self.A_velocity_internal, self.layout.interior
+        return self.closed_loop(K_complex), slice(0, self.layout.size)
 
     def profiles(self, x: NDArray, y: NDArray, max_order: int = 1) -> dict[str, NDArray]:
         """Fourier-coefficient profiles of a paper state (or columns of states) at points ``y``.

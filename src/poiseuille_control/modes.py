@@ -42,7 +42,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from .bounds import FlowBound, closed_loop_bound, open_loop_bound
+from .bounds import FlowBound, closed_loop_bound, open_loop_bound, vorticity_peak_phase
 from .energy import energy_factor
 from .model import PlantModel
 
@@ -190,13 +190,6 @@ def largest_pair(bounds: NDArray) -> tuple[int, int]:
     return int(i) + 1, int(j) + 1
 
 
-def _phase_eta_real(eta: NDArray, v: NDArray) -> tuple[NDArray, NDArray]:
-    """Rotate each profile (row) so that the vorticity is real and positive at its peak."""
-    peak = eta[np.arange(eta.shape[0]), np.argmax(np.abs(eta), axis=1)]
-    phase = np.where(np.abs(peak) > 0, np.abs(peak) / np.where(peak == 0, 1, peak), 1.0)
-    return eta * phase[:, None], v * phase[:, None]
-
-
 def modal_analysis(
     model: PlantModel,
     K_complex: NDArray | None = None,
@@ -219,13 +212,10 @@ def modal_analysis(
     :func:`pair_energy_bounds`) and ``largest_pair`` (mode numbers).
     """
     layout = model.layout
-    if K_complex is None:
-        system, A, states = "OL", model.A_velocity_internal, layout.interior
-        bound = open_loop_bound(model) if bound is None else bound
-    else:
-        system, states = "LQR", slice(0, layout.size)
-        A = model.closed_loop(K_complex)
-        bound = closed_loop_bound(model, K_complex) if bound is None else bound
+    A, states = model.bound_system(K_complex)
+    system = "OL" if K_complex is None else "LQR"
+    if bound is None:
+        bound = open_loop_bound(model) if K_complex is None else closed_loop_bound(model, K_complex)
     factor = energy_factor(model, "internal")[:, states]
     eig = energy_eigenvectors(A, factor)
     x_tilde = energy_transform(factor) @ (model.from_paper @ bound.x_worst)[states]
@@ -239,7 +229,8 @@ def modal_analysis(
     x_internal = np.zeros((layout.size, n_prof), dtype=complex)
     x_internal[states] = eig.states[:, :n_prof]
     profiles = model.profiles(model.to_paper @ x_internal, y)
-    eta, v = _phase_eta_real(profiles["eta"].T, profiles["v"].T)
+    phase = vorticity_peak_phase(profiles["eta"].T)[:, None]
+    eta, v = profiles["eta"].T * phase, profiles["v"].T * phase
     return {
         "system": system,
         "N": model.params.N,

@@ -32,7 +32,7 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 
 from .bounds import UnstableSystemError, closed_loop_bound, open_loop_bound
 from .energy import energy_factor
-from .linsim import estimator_loop_matrix, peak, propagate
+from .linsim import peak, propagate
 from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
 from .synthesis import RiccatiAccuracyError, lqe, lqr
 
@@ -135,7 +135,7 @@ def open_loop_point(alpha: float, beta: float, reynolds: float, N: int,
     try:
         bound = open_loop_bound(model)
     except UnstableSystemError:
-        return PointResult(math.inf, math.nan, _max_real(model.A_velocity_internal), UNSTABLE)
+        return PointResult(math.inf, math.nan, _max_real(model.bound_system()[0]), UNSTABLE)
     return PointResult(bound.theta, bound.t_max,
                        float(bound.transient.eigenvalues.real.max()), OK)
 
@@ -155,7 +155,7 @@ def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float,
     try:
         bound = closed_loop_bound(model, reg.K_complex)
     except UnstableSystemError:
-        growth = _max_real(model.closed_loop(reg.K_complex))
+        growth = _max_real(model.bound_system(reg.K_complex)[0])
         return PointResult(math.inf, math.nan, growth, UNSTABLE, residual)
     return PointResult(bound.theta, bound.t_max, float(bound.transient.eigenvalues.real.max()),
                        OK, residual)
@@ -604,8 +604,7 @@ def lqr_growth(design: Design, reynolds: float) -> float:
 def lqg_growth(design: Design, reynolds: float, sensors: str = "plant") -> float:
     """max Re(lambda) of the LQG loop (estimator on the design model) around the plant at R."""
     plant = off_design_plant(design, reynolds, sensors)
-    return _max_real(estimator_loop_matrix(design.model, design.L_complex, design.K_complex,
-                                           plant))
+    return _max_real(design.model.estimator_loop(design.L_complex, design.K_complex, plant))
 
 
 def off_design(design: Design, reynolds: float, dt: float, t_end: float,
@@ -623,7 +622,7 @@ def off_design(design: Design, reynolds: float, dt: float, t_end: float,
         theta_lqr, t_lqr = b.theta, b.t_max
     else:
         theta_lqr, t_lqr = math.inf, math.nan
-    M = estimator_loop_matrix(design.model, design.L_complex, design.K_complex, plant)
+    M = design.model.estimator_loop(design.L_complex, design.K_complex, plant)
     g_lqg = _max_real(M)
     theta_lqg = t_lqg = peak_E = peak_t = math.nan
     if g_lqg < 0:

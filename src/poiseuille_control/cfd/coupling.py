@@ -156,7 +156,7 @@ class StateFeedback:
     def __init__(self, model: PlantModel, grid: Grid, K_complex: NDArray, dt: float,
                  wall0: NDArray):
         self.projection = StateProjection(model, grid)
-        self.K = K_complex @ model.to_paper
+        self.K = model.gain(K_complex)
         self.integrator = _WallIntegrator(dt, wall0)
         self.last_rate = np.zeros(2, dtype=complex)
         self._seen: tuple[Fields, NDArray] | None = None  # the sample just recorded
@@ -223,13 +223,11 @@ class EstimatorFeedback:
                  wall0: NDArray, K_complex: NDArray | None = None):
         self.model, self.grid = model, grid
         self.projection = StateProjection(model, grid)
-        A, B, C = model.A_internal, model.B_internal, model.C_internal
-        L = model.from_paper @ L_complex
         self._Phi, self._Gamma_u, self._Gamma_0, self._Gamma_1 = first_order_hold(
-            A - L @ C, B, L, dt)
-        self.K = None if K_complex is None else K_complex @ model.to_paper
+            model.estimator_error(L_complex), model.B_internal, model.injection(L_complex), dt)
+        self.K = None if K_complex is None else model.gain(K_complex)
         self.integrator = _WallIntegrator(dt, wall0)
-        self.x_hat = np.zeros(A.shape[0], dtype=complex)
+        self.x_hat = np.zeros(model.layout.size, dtype=complex)
         self.y_last: NDArray | None = None  # the measurement x_hat has seen last
         self._seen: tuple[Fields, NDArray, NDArray] | None = None  # the sample just recorded
 
