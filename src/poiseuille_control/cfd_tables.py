@@ -24,7 +24,7 @@ from .atomic import write_text
 from .convergence import ORDER_RANGE, SAFETY, Refinement, effective_spacing, refinement_study
 from .linsim import refined_peak
 from .runnames import SEPARATOR, STUDY_KINDS, run_name
-from .tables import comparison_rows, to_csv
+from .tables import comparison_rows, markdown_table, to_csv
 
 PEAK_FIELDS = ("E_max", "t", "E_est_max", "t_est")
 ONSET_PAPER = "onset_erratic"  # published.yaml nonlinear_text: "diverges erratically from 720"
@@ -199,16 +199,15 @@ def write_convergence_table(rows: list[dict], csv_path: str, md_path: str, windo
                             ) -> None:
     """The CFD convergence table as CSV and Markdown (atomically)."""
     write_text(csv_path, to_csv(rows))
+    body = [[r["run"], r["field"], r["study"], r["h"], r["values"], r["method"],
+             "–" if math.isnan(r["order"]) else f"{r['order']:.2f}",
+             "–" if math.isnan(r["extrapolated"]) else f"{r['extrapolated']:.6g}",
+             f"{r['uncertainty']:.3g}"] for r in rows]
     md = [f"### CFD convergence: every Table 3 run on three grids and three dt (to t = "
           f"{window:g})", "",
-          "h: 1/sqrt(ny nz) (grid study) or dt; values in the same order, finest first.", "",
-          "| run | field | study | h | values | method | order | extrapolated | u |",
-          "|---|---|---|---|---|---|---:|---:|---:|"]
-    for r in rows:
-        order = "–" if math.isnan(r["order"]) else f"{r['order']:.2f}"
-        extra = "–" if math.isnan(r["extrapolated"]) else f"{r['extrapolated']:.6g}"
-        md.append(f"| {r['run']} | {r['field']} | {r['study']} | {r['h']} | {r['values']} | "
-                  f"{r['method']} | {order} | {extra} | {r['uncertainty']:.3g} |")
+          "h: 1/sqrt(ny nz) (grid study) or dt; values in the same order, finest first.", ""]
+    md += markdown_table(["run", "field", "study", "h", "values", "method", "order",
+                          "extrapolated", "u"], body, "llllllrrr")
     write_text(md_path, "\n".join(md) + "\n")
 
 

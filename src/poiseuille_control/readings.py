@@ -20,6 +20,7 @@ from .bounds import closed_loop_bound, open_loop_bound
 from .linsim import peak, simulate_estimator
 from .model import DISCRETISATIONS, FlowParameters, build_model
 from .synthesis import lqe, lqr
+from .tables import markdown_table
 
 # name -> (outputs, shear_stress, what it is)
 MEASUREMENTS: dict[str, tuple[str, bool, str]] = {
@@ -90,14 +91,13 @@ def reading_rows(published: Mapping[str, float], params: FlowParameters, r: floa
 
 
 def readings_markdown(rows: list[dict], title: str) -> str:
-    lines = [f"### {title}", "",
-             "| quantity | discretisation | measurement | θ_Est as | default | paper | "
-             "reproduced | rel. error |", "|---|---|---|---|---|---:|---:|---:|"]
-    for row in rows:
-        rel = "n/a" if np.isnan(row["rel_error"]) else f"{100 * row['rel_error']:+.2f} %"
-        lines.append(f"| `{row['quantity']}` | {row['discretisation']} | {row['measurement']} "
-                     f"| {row['theta_est']} | {row['default']} | {row['paper']:.6g} "
-                     f"| {row['reproduced']:.6g} | {rel} |")
+    body = [[f"`{row['quantity']}`", row["discretisation"], row["measurement"],
+             row["theta_est"], row["default"], f"{row['paper']:.6g}", f"{row['reproduced']:.6g}",
+             "n/a" if np.isnan(row["rel_error"]) else f"{100 * row['rel_error']:+.2f} %"]
+            for row in rows]
+    lines = [f"### {title}", ""] + markdown_table(
+        ["quantity", "discretisation", "measurement", "θ_Est as", "default", "paper",
+         "reproduced", "rel. error"], body, "lllllrrr")
     legend = [f"- `{k}`: {v[2]}" for k, v in MEASUREMENTS.items()]
     legend += [f"- θ_Est as `{k}`: {v}" for k, v in THETA_EST_DEFINITIONS.items()]
     return "\n".join(lines + [""] + legend) + "\n"

@@ -45,6 +45,7 @@ from .studies import (
     refine_from_grid,
     stable_range,
 )
+from .tables import to_csv
 
 log = logging.getLogger("studies")
 
@@ -56,15 +57,7 @@ def _resolution_datasets(res: Resolution, prefix: str = "resolution/") -> dict:
 
 
 def _csv(path: str, header: Sequence[str], rows: Sequence[Sequence]) -> None:
-    def cell(value) -> str:
-        if isinstance(value, str):
-            return value
-        if isinstance(value, int | np.integer):
-            return str(int(value))
-        return f"{float(value):.10g}"
-
-    lines = [",".join(header)] + [",".join(cell(v) for v in row) for row in rows]
-    write_text(path, "\n".join(lines) + "\n")
+    write_text(path, to_csv(rows, header, digits=10))
 
 
 # --- maps -----------------------------------------------------------------------------

@@ -10,7 +10,7 @@ import csv
 import io
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 import yaml
@@ -150,14 +150,42 @@ def comparison_rows(published: Mapping, reproduced: Mapping[str, float],
     return rows
 
 
-def to_csv(rows: list[dict]) -> str:
+def _csv_cell(value, digits: int) -> str:
+    if isinstance(value, str | bool | np.bool_):
+        return str(value)
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    return f"{float(value):.{digits}g}"
+
+
+def to_csv(rows: Sequence[Mapping | Sequence], columns: Sequence[str] | None = None,
+           digits: int = 6) -> str:
+    """The one CSV writer: a header, then one line per row, numbers to ``digits`` significant
+    digits.  Rows are mappings (``columns`` default to the first row's keys) or sequences in
+    the order of ``columns``."""
+    if columns is None:
+        columns = list(rows[0]) if rows else list(COLUMNS)
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]) if rows else COLUMNS,
-                            lineterminator="\n")
-    writer.writeheader()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
     for row in rows:
-        writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+        values = [row[k] for k in columns] if isinstance(row, Mapping) else row
+        writer.writerow([_csv_cell(v, digits) for v in values])
     return buffer.getvalue()
+
+
+_ALIGN = {"l": "---", "r": "---:", "c": ":---:"}
+
+
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence], align: str) -> list[str]:
+    """The one Markdown table writer: the lines of a table with ``header`` and ``rows`` (cell
+    texts), ``align`` one letter per column (l, r or c).  A bare '|' in a body cell is
+    escaped, since it would end the cell."""
+    if len(align) != len(header):
+        raise ValueError(f"align {align!r} has {len(align)} letters for {len(header)} columns")
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(_ALIGN[a] for a in align) + "|"]
+    lines += ["| " + " | ".join(_cell(str(c)) for c in row) + " |" for row in rows]
+    return lines
 
 
 def _number(value: float) -> str:
@@ -172,20 +200,19 @@ def _cell(text: str) -> str:
 def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
     """A Markdown table with a heading; ``notes`` go below it."""
     with_u = bool(rows) and "u_total" in rows[0]
-    u_head = " u grid | u dt | u total | paper ± | \\|Δ\\| > u |" if with_u else ""
-    lines = [f"### {title}", "",
-             f"| quantity | paper | reproduced | rel. error |{u_head} reading |",
-             "|---|---:|---:|---:|" + ("---:|---:|---:|---:|:---:|" if with_u else "") + "---|"]
+    header = ["quantity", "paper", "reproduced", "rel. error"]
+    if with_u:
+        header += ["u grid", "u dt", "u total", "paper ±", r"\|Δ\| > u"]
+    body = []
     for row in rows:
         rel = row["rel_error"]
-        rel_text = "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"
-        paper = "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}"
-        u_cells = ""
+        cells = [f"`{row['quantity']}`", "–" if math.isnan(row["paper"]) else f"{row['paper']:.6g}",
+                 f"{row['reproduced']:.6g}", "n/a" if math.isnan(rel) else f"{100 * rel:+.3f} %"]
         if with_u:
-            u_cells = "".join(f" {_number(row[k])} |" for k in UNCERTAINTY_COLUMNS[:4])
-            u_cells += f" {row['exceeds']} |"
-        lines.append(f"| `{row['quantity']}` | {paper} | {row['reproduced']:.6g} | {rel_text} "
-                     f"|{u_cells} {_cell(row.get('reading', ''))} |")
+            cells += [_number(row[k]) for k in UNCERTAINTY_COLUMNS[:4]] + [row["exceeds"]]
+        body.append(cells + [row.get("reading", "")])
+    lines = [f"### {title}", ""] + markdown_table(header + ["reading"], body,
+                                                  "lrrr" + ("rrrrc" if with_u else "") + "l")
     if notes:
         lines += ["", notes.rstrip("\n")]
     return "\n".join(lines) + "\n"
