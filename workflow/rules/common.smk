@@ -6,7 +6,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 from snakemake.utils import validate
-from poiseuille_control.plots import PAPER_FIGURES
+from poiseuille_control.plots import PAPER_FIGURES, REGISTRY, STUDY_FIGURES
 from poiseuille_control.runnames import run_name, study_input
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
@@ -177,7 +177,9 @@ FIGURES = list(PAPER_FIGURES)  # poiseuille_control.plots: the one figure regist
 
 
 def figure_files(names):
-    return [f"{RESULTS}/figures/{name}.{ext}" for name in names for ext in ("png", "pdf")]
+    return [
+        f"{RESULTS}/figures/{REGISTRY[name].stem}.{ext}" for name in names for ext in ("png", "pdf")
+    ]
 
 
 def all_targets():

@@ -55,11 +55,11 @@ for _name in FIGURES:
             **figure_rule_inputs(_name),
         output:
             output_png=report(
-                f"{RESULTS}/figures/{_name}.png",
+                f"{RESULTS}/figures/{REGISTRY[_name].stem}.png",
                 caption=f"../report/{_name}.rst",
                 category="Figures",
             ),
-            output_pdf=f"{RESULTS}/figures/{_name}.pdf",
+            output_pdf=f"{RESULTS}/figures/{REGISTRY[_name].stem}.pdf",
         log:
             f"{RESULTS}/logs/{_name}.log",
         benchmark:

@@ -264,7 +264,7 @@ rule robustness:
         "../scripts/stage.py"
 
 
-for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
+for _name, (_inputs, _resolution) in STUDY_FIGURE_INPUTS.items():
 
     rule:
         name:
@@ -274,9 +274,11 @@ for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
             **({"resolution": _resolution} if _resolution else {}),
         output:
             output_png=report(
-                f"{SR}/{_stem}.png", caption=f"../report/{_name}.rst", category="Studies"
+                f"{SR}/{REGISTRY[_name].stem}.png",
+                caption=f"../report/{_name}.rst",
+                category="Studies",
             ),
-            output_pdf=f"{SR}/{_stem}.pdf",
+            output_pdf=f"{SR}/{REGISTRY[_name].stem}.pdf",
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         params:

@@ -101,19 +101,21 @@ def caption_N(wildcards, input):
     return resolution_N(input.resolution) if os.path.exists(input.resolution) else "pending"
 
 
-# figure -> (file stem, artefacts drawn, resolution checkpoint output or None)
-STUDY_FIGURES = {
-    "study_growth_map": ("growth_map", {"map": f"{SR}/growth_map.h5"}, map_resolution("ol")),
-    "study_control_map": ("control_map", {"map": f"{SR}/control_map.h5"}, map_resolution(LQR_MAP)),
-    "study_scaling": ("reynolds_scaling", {"scaling": f"{SR}/reynolds_scaling.h5"}, None),
+# figure -> (artefacts drawn, resolution checkpoint output or None); the figures and their
+# file stems are poiseuille_control.plots.REGISTRY's
+STUDY_FIGURE_INPUTS = {
+    "study_growth_map": ({"map": f"{SR}/growth_map.h5"}, map_resolution("ol")),
+    "study_control_map": ({"map": f"{SR}/control_map.h5"}, map_resolution(LQR_MAP)),
+    "study_scaling": ({"scaling": f"{SR}/reynolds_scaling.h5"}, None),
     "study_robustness": (
-        "robustness",
         {"robustness": f"{SR}/robustness.h5"},
         lambda w: checkpoints.robustness_resolution.get().output[0],
     ),
 }
+assert set(STUDY_FIGURE_INPUTS) == set(STUDY_FIGURES), "study inputs must cover the registry's"
 
 
 def studies_targets():
-    stems = ["growth_map", "control_map", "reynolds_scaling", "robustness"]
+    """Each study's artefact, table and figure (one file stem per study figure)."""
+    stems = [REGISTRY[name].stem for name in STUDY_FIGURES]
     return [f"{SR}/{stem}.{ext}" for stem in stems for ext in ("h5", "csv", "png", "pdf")]

@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..atomic import atomic_path  # noqa: E402
+from . import PAPER_FIGURES, REGISTRY  # noqa: E402
 
 _WORST = r"$\mathbf{X}_{worst}$"
 CAPTIONS = {
@@ -145,6 +146,9 @@ NOTES = {
                      r"line is the paper's $s = 2^{-6}$. " + _TUNED_OUTER,
 }
 
+if not set(CAPTIONS) == set(NOTES) == set(PAPER_FIGURES):
+    raise ImportError("CAPTIONS and NOTES must cover plots.REGISTRY's paper figures exactly")
+
 # The report's captions add the configuration the curves were made with (Snakemake jinja).
 _CONFIG = "{{{{ snakemake.config{} }}}}"
 _REPORT_READINGS = {
@@ -154,9 +158,6 @@ _REPORT_READINGS = {
                   + _CONFIG.format("['outputs']") + " wall shear (stresses: "
                   + _CONFIG.format("['shear_stress']") + ")."),
 }
-_READINGS_OF = {name: ("model",) for name in CAPTIONS} | {
-    name: ("model", "estimator")
-    for name in ("fig13", "fig14", "fig15", "fig16", "fig18", "fig19", "fig_lqe_sweep")}
 
 NOTE_FONTSIZE = 7.5
 ROUND_OFF = 64 * np.finfo(float).eps  # relative differences below this are agreement
@@ -273,14 +274,14 @@ def report_caption(name: str) -> str:
         return _MATH.sub(lambda m: f":math:`{m.group(0)[1:-1]}`", text)
 
     title = caption(name, N=_CONFIG.format("['N']['production']"))
-    readings = " ".join(_REPORT_READINGS[k] for k in _READINGS_OF[name])
+    readings = " ".join(_REPORT_READINGS[k] for k in REGISTRY[name].readings)
     return (f"{rst(title)}\n\n{rst(NOTES[name])}\n\n{readings}\n\n"
             "Paper: McKernan, Whidborne & Papadakis (2007).\n")
 
 
 def write_report_captions(folder: str | os.PathLike) -> None:
     """Regenerate workflow/report/figNN.rst from :data:`CAPTIONS` and :data:`NOTES`."""
-    for name in CAPTIONS:
+    for name in PAPER_FIGURES:
         with atomic_path(Path(folder) / f"{name}.rst") as tmp:
             Path(tmp).write_text(report_caption(name))
 
