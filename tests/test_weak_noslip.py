@@ -10,7 +10,7 @@ theta_LQR converges spectrally (docs/weak_noslip.md).
 import numpy as np
 import pytest
 
-from poiseuille_control import model as model_module
+from poiseuille_control import forms as forms_module
 from poiseuille_control.bounds import closed_loop_bound, open_loop_bound
 from poiseuille_control.energy import energy_factor
 from poiseuille_control.model import FlowParameters, build_model
@@ -38,7 +38,7 @@ def test_weak_numerical_abscissa_obeys_reynolds_orr_and_is_the_flows(case):
 def test_a_penalty_below_the_least_dissipative_one_breaks_reynolds_orr(monkeypatch):
     """The penalty is what makes the weak scheme physical: at half the least value that
     keeps the viscous forms dissipative the energy grows without bound."""
-    monkeypatch.setattr(model_module, "NITSCHE_FACTOR", 0.5)
+    monkeypatch.setattr(forms_module, "NITSCHE_FACTOR", 0.5)
     assert numerical_abscissa(weak((1.0, 0.0, 1000.0), 40)) > 10.0
 
 

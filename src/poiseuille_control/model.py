@@ -23,11 +23,12 @@ Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time gr
       x = [a_v,0 .. a_v,N-2 | a_eta,0 .. a_eta,N | v_u | v_l]
 
   v(+1) = v_u and v(-1) = v_l eliminate a_v,N-1 and a_v,N; the tangential no-slip conditions
-  Dv(+-1) = 0 and eta(+-1) = 0 are imposed by symmetric Nitsche terms (see _galerkin).  The
-  slip potential flow v = sinh(k(y+1))/sinh(2k) that a transpiration rate excites at once is
-  then in the trial space, so the input map B is exact and theta, t_max converge spectrally
-  in N with control as well (theta_LQR to 1e-7 by N = 60 at alpha != 0).  A state may slip
-  at the wall by as much as the discretisation error; the slip decays on the viscous scale.
+  Dv(+-1) = 0 and eta(+-1) = 0 are imposed by symmetric Nitsche terms
+  (forms.galerkin_forms).  The slip potential flow v = sinh(k(y+1))/sinh(2k) that a
+  transpiration rate excites at once is then in the trial space, so the input map B is exact
+  and theta, t_max converge spectrally in N with control as well (theta_LQR to 1e-7 by
+  N = 60 at alpha != 0).  A state may slip at the wall by as much as the discretisation
+  error; the slip decays on the viscous scale.
 - ``"galerkin"``, length 2N - 2::
 
       x = [a_v,0 .. a_v,N-4 | a_eta,0 .. a_eta,N-2 | v_u | v_l]
@@ -47,6 +48,10 @@ Outputs Y are the beta-Fourier coefficients of wall shear du/dy (the streamwise 
 default), of dw/dy ("spanwise"), or both, on the upper then the lower wall.  They are shear
 rates unless ``shear_stress=True``, which gives the wall shear stresses
 tau / (rho U_cl^2) = (1/R) du/dy (C scaled by 1/R).
+
+The trial bases and state layout are in ``bases``, the projected equations in ``forms``; this
+module assembles them into the state-space model and its loops.  Every public name of the
+three is importable from here.
 """
 
 from __future__ import annotations
@@ -57,17 +62,28 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
-from numpy.polynomial.legendre import leggauss
 from numpy.typing import NDArray
 
-from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
+# The bases and forms are re-exported: the model's public names are importable from here.
+from .bases import (  # noqa: F401
+    DISCRETISATIONS,
+    OUTWARD_NORMAL,
+    STRONG_NO_SLIP,
+    Discretisation,
+    StateLayout,
+    collocation_points,
+    collocation_transform,
+    decode_discretisation,
+    internal_velocity_map,
+    internal_vorticity_map,
+    no_slip_embedding,
+    velocity_coefficient_map,
+    vorticity_coefficient_map,
+)
+from .chebyshev import derivative_values, wall_derivative_values
+from .forms import NITSCHE_FACTOR, WeakForms, weak_forms  # noqa: F401
 
 OUTPUT_CHOICES = ("streamwise", "spanwise", "both")
-DISCRETISATIONS = ("weak", "galerkin", "collocation", "paper-points")  # the first is the default
-# the discretisations whose states carry every boundary condition of eq. 5A
-STRONG_NO_SLIP = DISCRETISATIONS[1:]
-# the outward normal n at the rows of wall_derivative_values, y = +1 then y = -1
-OUTWARD_NORMAL = np.array([1.0, -1.0])[:, None]
 
 
 @dataclass(frozen=True)
@@ -99,165 +115,6 @@ class FlowParameters:
 
 
 @dataclass(frozen=True)
-class StateLayout:
-    """Index ranges of the blocks of the complex state vector (eq. 5A).
-
-    With the tangential no-slip conditions built in (every discretisation but ``"weak"``) the
-    velocity block has N - 3 coefficients and the vorticity block N - 1; with ``weak`` only
-    v(+-1) = v_u, v_l is built in, so they have N - 1 and N + 1.
-    """
-
-    N: int
-    weak: bool = False
-
-    @property
-    def n_velocity(self) -> int:
-        return self.N - 1 if self.weak else self.N - 3
-
-    @property
-    def n_vorticity(self) -> int:
-        return self.N + 1 if self.weak else self.N - 1
-
-    @property
-    def size(self) -> int:
-        return self.n_velocity + self.n_vorticity + 2
-
-    @property
-    def velocity(self) -> slice:
-        return slice(0, self.n_velocity)
-
-    @property
-    def vorticity(self) -> slice:
-        return slice(self.n_velocity, self.n_velocity + self.n_vorticity)
-
-    @property
-    def wall(self) -> slice:
-        return slice(self.size - 2, self.size)
-
-    @property
-    def interior(self) -> slice:
-        """Velocity and vorticity coefficients: the states of the control-by-velocity form."""
-        return slice(0, self.size - 2)
-
-
-def velocity_coefficient_map(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """Matrix P_v with a_v,0..N = P_v x for the full state x (boundary conditions built in).
-
-    Solves v(+1) = v_u, v(-1) = v_l, Dv(+-1) = 0 for a_v,N-3..N; with ``weak`` only the
-    first two, for a_v,N-1 and a_v,N.
-    """
-    layout = StateLayout(N, weak)
-    n = layout.n_velocity
-    wall = wall_derivative_values(N, 1)
-    constraints = wall[0] if weak else np.vstack([wall[0], wall[1]])  # v(1), v(-1)[, Dv]
-    kept, eliminated = constraints[:, :n], constraints[:, n:]
-    rhs_wall = np.zeros((len(constraints), 2))
-    rhs_wall[0, 0] = rhs_wall[1, 1] = 1.0
-    solve = sla.lu_factor(eliminated)
-    P = np.zeros((N + 1, layout.size))
-    P[:n, layout.velocity] = np.eye(n)
-    P[n:, layout.velocity] = -sla.lu_solve(solve, kept)
-    P[n:, layout.wall] = sla.lu_solve(solve, rhs_wall)
-    return P
-
-
-def vorticity_coefficient_map(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """Matrix P_eta with a_eta,0..N = P_eta x; eta(+-1) = 0 eliminates a_eta,N-1 and a_eta,N
-    (with ``weak`` nothing is eliminated: the states are a_eta,0..N)."""
-    layout = StateLayout(N, weak)
-    P = np.zeros((N + 1, layout.size))
-    if weak:
-        P[:, layout.vorticity] = np.eye(N + 1)
-        return P
-    wall = wall_derivative_values(N, 0)[0]
-    kept, eliminated = wall[:, : N - 1], wall[:, N - 1 :]
-    P[: N - 1, layout.vorticity] = np.eye(N - 1)
-    P[N - 1 :, layout.vorticity] = -np.linalg.solve(eliminated, kept)
-    return P
-
-
-def internal_velocity_map(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """Well-conditioned velocity basis: a_v,0..N = G_v x_g for the internal state x_g.
-
-    Velocity trial functions are Shen's clamped combinations
-    psi_m = T_m - 2(m+2)/(m+3) T_{m+2} + (m+1)/(m+3) T_{m+4}  (psi = Dpsi = 0 at y = +-1),
-    m = 0..N-4, plus the cubics (2 +- 3y -+ y^3)/4 carrying the wall velocities v_u, v_l.  The
-    paper's basis (highest coefficients eliminated) makes every trial function carry O(1)
-    multiples of T_N-3..T_N, whose fourth derivatives ~N^8 cancel in smooth fields and cost
-    ~5 digits at N = 150; these functions do not.  With ``weak``: the Dirichlet combinations
-    (T_m - T_{m+2}) / (m + 1), m = 0..N-2 (psi = 0, Dpsi free), plus the lines (1 +- y)/2.
-    """
-    layout = StateLayout(N, weak)
-    G = np.zeros((N + 1, layout.size))
-    m = np.arange(layout.n_velocity)
-    upper, lower = layout.wall.start, layout.wall.start + 1
-    if weak:
-        scale = 1.0 / (m + 1.0)  # |D(T_m - T_m+2)| ~ m: energies O(1), Riccati well scaled
-        G[m, m] = scale
-        G[m + 2, m] = -scale
-        G[[0, 1], upper] = [0.5, 0.5]
-        G[[0, 1], lower] = [0.5, -0.5]
-        return G
-    G[m, m] = 1.0
-    G[m + 2, m] = -2.0 * (m + 2) / (m + 3)
-    G[m + 4, m] = (m + 1) / (m + 3)
-    G[[0, 1, 3], upper] = [0.5, 9.0 / 16.0, -1.0 / 16.0]
-    G[[0, 1, 3], lower] = [0.5, -9.0 / 16.0, 1.0 / 16.0]
-    return G
-
-
-def internal_vorticity_map(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """Well-conditioned vorticity basis: Dirichlet combinations T_m - T_{m+2}, m = 0..N-2
-    (with ``weak``: T_0..T_N)."""
-    layout = StateLayout(N, weak)
-    G = np.zeros((N + 1, layout.size))
-    if weak:
-        G[:, layout.vorticity] = np.eye(N + 1)
-        return G
-    m = np.arange(N - 1)
-    G[m, layout.vorticity.start + m] = 1.0
-    G[m + 2, layout.vorticity.start + m] = -1.0
-    return G
-
-
-def collocation_points(N: int, weak: bool = False) -> dict[str, NDArray[np.float64]]:
-    """The y locations of the entries of X_cp (eq. 14A), y_k = cos(pi k/N).
-
-    The points whose values the built-in boundary conditions fix (the next-to-wall
-    velocities, the wall vorticities) are left out; with ``weak`` none are.
-    """
-    y = gauss_lobatto_points(N)
-    if weak:
-        return {"v": y.copy(), "eta": y.copy()}
-    return {"v": np.concatenate([y[:1], y[2 : N - 1], y[N:]]), "eta": y[1:N]}
-
-
-def collocation_transform(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """T_cp of eq. 14A: paper state x -> [v at the X_cp points | eta at the X_cp points]."""
-    points = collocation_points(N, weak)
-    v_rows = derivative_values(points["v"], N, 0)[0] @ velocity_coefficient_map(N, weak)
-    eta_rows = derivative_values(points["eta"], N, 0)[0] @ vorticity_coefficient_map(N, weak)
-    return np.vstack([v_rows, eta_rows])
-
-
-def no_slip_embedding(N: int, weak: bool = False) -> NDArray[np.float64]:
-    """E with x = E x_strong: the paper state of a no-slip field given by its strong state.
-
-    Exact: a field of degree N with v(+-1) = v_u, v_l, Dv(+-1) = 0 and eta(+-1) = 0 is a
-    trial field of every layout; for the strong layouts E is the identity.
-    """
-    strong = StateLayout(N)
-    if not weak:
-        return np.eye(strong.size)
-    layout = StateLayout(N, weak=True)
-    E = np.zeros((layout.size, strong.size))
-    E[layout.velocity] = velocity_coefficient_map(N)[: layout.n_velocity]
-    E[layout.vorticity] = vorticity_coefficient_map(N)
-    E[layout.wall, strong.wall] = np.eye(2)
-    return E
-
-
-@dataclass(frozen=True)
 class PlantModel:
     """Complex state-space model dx/dt = A x + B u, y = C x (eq. 5) in the paper's states.
 
@@ -283,7 +140,7 @@ class PlantModel:
     @property
     def weak(self) -> bool:
         """True if only v(+-1) is built into the states (``discretisation="weak"``)."""
-        return self.discretisation == "weak"
+        return decode_discretisation(self.discretisation).weak
 
     @property
     def layout(self) -> StateLayout:
@@ -453,162 +310,9 @@ class PlantModel:
         return self.from_paper @ no_slip_embedding(N, self.weak) @ strong_fields
 
 
-@dataclass(frozen=True)
-class WeakForms:
-    """M_os x' = L_os x and M_sq x' = L_sq x: the Orr-Sommerfeld rows (test functions or
-    points in the velocity block) and the Squire rows (vorticity block), over all states."""
-
-    os_mass: NDArray
-    os_rhs: NDArray
-    sq_mass: NDArray
-    sq_rhs: NDArray
-    os_points: NDArray[np.float64]
-    sq_points: NDArray[np.float64]
-    penalties: tuple[float, float] = (0.0, 0.0)  # Nitsche g_v, g_eta (weak only)
-
-
-NITSCHE_FACTOR = 2.0  # penalty / the least penalty for which the viscous forms dissipate
-
-
-def _nitsche_penalty(volume: NDArray, cross: NDArray, wall: NDArray) -> float:
-    """The least g for which volume + cross + g wall^T wall is positive semi-definite.
-
-    Bisection on the smallest eigenvalue after Jacobi scaling (the forms' entries span many
-    orders of magnitude); relative accuracy 1e-3, ample for a penalty used with a margin.
-    """
-    d = 1.0 / np.sqrt(np.diag(volume))
-    base = d[:, None] * (volume + cross) * d
-    wall_part = d[:, None] * (wall.T @ wall) * d
-
-    def dissipative(g: float) -> bool:
-        return sla.eigvalsh(base + g * wall_part, subset_by_index=[0, 0])[0] >= -1e-9
-
-    lo, hi = 0.0, 1.0
-    while not dissipative(hi):
-        lo, hi = hi, 2.0 * hi
-    while hi - lo > 1e-3 * hi:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if dissipative(mid) else (mid, hi)
-    return hi
-
-
-def _galerkin(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: bool = False
-              ) -> WeakForms:
-    """Galerkin projection in the energy inner product (test space = trial space).
-
-    The OS equation is multiplied by the clamped trial functions psi_m and the Squire equation
-    by the Dirichlet ones chi_m, then integrated over y; integration by parts (the boundary
-    terms vanish because psi = Dpsi = chi = 0 at the walls) leaves at most second derivatives:
-
-        int psi (D^2 - k^2) v'  = -int (Dpsi Dv' + k^2 psi v')
-        int psi (D^2 - k^2)^2 v =  int (D^2 - k^2) psi (D^2 - k^2) v
-        int chi D^2 eta         = -int Dchi Deta
-
-    -OS mass + Squire mass is 8 k^2 Q on the interior states, so x^H M x' = 8 k^2 <x, L x>_E
-    exactly: the discrete operator is the energy-orthogonal compression of the continuous one,
-    and its numerical abscissa in the energy norm is bounded by the continuous one (the
-    Reynolds-Orr inequality, max|U'|/2 = 1 for U = 1 - y^2).  Gauss-Legendre with N + 3 nodes
-    integrates every product (degree <= 2N + 2) exactly.
-
-    ``weak`` (issue 8, docs/weak_noslip.md): the trial and test functions keep only
-    v(+-1) = v_u, v_l; Dv(+-1) = 0 and eta(+-1) = 0 are imposed weakly by symmetric Nitsche
-    terms, with [f] = f(1) - f(-1) and L = D^2 - k^2,
-
-        int psi L^2 v   ->  int L psi L v - [Dpsi Lv] - [L psi Dv] + g_v sum_walls Dpsi Dv
-        -int chi L eta  ->  int (Dchi Deta + k^2 chi eta) - [chi Deta] - [Dchi eta]
-                            + g_eta sum_walls chi eta
-
-    (the first boundary term of each is the integration by parts, which the test functions no
-    longer remove; the second makes the form symmetric and, like the penalty, vanishes on the
-    no-slip solution, so the scheme stays consistent).  With each penalty NITSCHE_FACTOR times
-    the least that makes its form positive semi-definite, the viscous terms dissipate and the
-    Reynolds-Orr bound holds as before, while the slip potential flow that a transpiration
-    rate excites is in the trial space: B is exact and theta_LQR converges spectrally.
-    """
-    N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
-    layout = StateLayout(N, weak)
-    nodes, weights = leggauss(N + 3)
-    T = derivative_values(nodes, N, 2)
-    U, dU, d2U = 1.0 - nodes**2, -2.0 * nodes, -2.0
-    V = [T[p] @ G_v for p in range(3)]  # trial v, Dv, D^2v (wall-velocity functions included)
-    H = [T[p] @ G_eta for p in range(3)]
-    psi = [Vp[:, layout.velocity] for Vp in V]  # clamped (weak: Dirichlet) test functions
-    chi = [Hp[:, layout.vorticity] for Hp in H]  # Dirichlet (weak: all) test functions
-
-    def integral(test: NDArray, trial: NDArray, factor: NDArray | float = 1.0) -> NDArray:
-        return test.T @ ((weights * factor)[:, None] * trial)
-
-    os_mass = -(integral(psi[1], V[1]) + k2 * integral(psi[0], V[0]))
-    laplacian = V[2] - k2 * V[0]
-    viscous_os = integral(psi[2] - k2 * psi[0], laplacian)
-    eta_mass = integral(chi[0], H[0])
-    viscous_sq = integral(chi[1], H[1]) + k2 * eta_mass
-    penalties = (0.0, 0.0)
-    if weak:
-        wall = wall_derivative_values(N, 2)
-        sign = OUTWARD_NORMAL  # [f] = f(1) - f(-1) = sum over the walls of n f
-        Vw = [wall[p] @ G_v for p in range(3)]
-        Hw = [wall[p] @ G_eta for p in range(2)]
-        Lw = Vw[2] - k2 * Vw[0]
-        v_test, eta_test = layout.velocity, layout.vorticity
-        cross_os = -(Vw[1][:, v_test].T @ (sign * Lw) + Lw[:, v_test].T @ (sign * Vw[1]))
-        cross_sq = -(Hw[0][:, eta_test].T @ (sign * Hw[1]) + Hw[1][:, eta_test].T @ (sign * Hw[0]))
-        g_v = NITSCHE_FACTOR * _nitsche_penalty(viscous_os[:, v_test], cross_os[:, v_test],
-                                                Vw[1][:, v_test])
-        g_eta = NITSCHE_FACTOR * _nitsche_penalty(viscous_sq[:, eta_test], cross_sq[:, eta_test],
-                                                  Hw[0][:, eta_test])
-        penalties = (g_v, g_eta)
-        viscous_os = viscous_os + cross_os + g_v * Vw[1][:, v_test].T @ Vw[1]
-        viscous_sq = viscous_sq + cross_sq + g_eta * Hw[0][:, eta_test].T @ Hw[0]
-    os_rhs = (
-        -1j * alpha * integral(psi[0], laplacian, U)
-        + 1j * alpha * d2U * integral(psi[0], V[0])
-        + viscous_os / R
-    )
-    sq_mass = eta_mass[:, layout.vorticity]
-    sq_rhs = (
-        -1j * alpha * integral(chi[0], H[0], U)
-        - viscous_sq / R
-        - 1j * beta * integral(chi[0], V[0], dU)
-    )
-    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, nodes, nodes, penalties)
-
-
-def _collocation(params: FlowParameters, G_v: NDArray, G_eta: NDArray, os_points: NDArray
-                 ) -> WeakForms:
-    """Strong form: OS at ``os_points`` (N - 3 interior points), Squire at cos(pi k/N)."""
-    N, alpha, beta, R, k2 = params.N, params.alpha, params.beta, params.reynolds, params.k2
-    T = derivative_values(os_points, N, 4)
-    U, d2U = (1.0 - os_points**2)[:, None], -2.0
-    laplacian = T[2] - k2 * T[0]
-    biharmonic = T[4] - 2.0 * k2 * T[2] + k2**2 * T[0]
-    os_mass = laplacian @ G_v
-    os_rhs = (-1j * alpha * U * laplacian + 1j * alpha * d2U * T[0] + biharmonic / R) @ G_v
-
-    y_sq = gauss_lobatto_points(N)[1:-1]
-    S = derivative_values(y_sq, N, 2)
-    U_sq, dU_sq = (1.0 - y_sq**2)[:, None], (-2.0 * y_sq)[:, None]
-    sq_mass = (S[0] @ G_eta)[:, StateLayout(N).vorticity]
-    sq_rhs = (-1j * alpha * U_sq * S[0] + (S[2] - k2 * S[0]) / R) @ G_eta
-    sq_rhs = sq_rhs - 1j * beta * dU_sq * (S[0] @ G_v)
-    return WeakForms(os_mass, os_rhs, sq_mass, sq_rhs, os_points, y_sq)
-
-
-def _weak_forms(params: FlowParameters, discretisation: str, G_v: NDArray, G_eta: NDArray
-                ) -> WeakForms:
-    N = params.N
-    if discretisation in ("galerkin", "weak"):
-        return _galerkin(params, G_v, G_eta, weak=discretisation == "weak")
-    if discretisation == "collocation":
-        return _collocation(params, G_v, G_eta, gauss_lobatto_points(N - 2)[1:-1])
-    if discretisation == "paper-points":
-        return _collocation(params, G_v, G_eta, gauss_lobatto_points(N)[2:-2])
-    raise ValueError(f"discretisation must be one of {DISCRETISATIONS}, got {discretisation!r}")
-
-
 def _assemble(
     params: FlowParameters, layout: StateLayout, G_v: NDArray, G_eta: NDArray,
-    discretisation: str
+    disc: Discretisation
 ) -> tuple[NDArray, NDArray, dict[str, NDArray], WeakForms]:
     """A, B and the wall-shear rows for states x with coefficients G_v x and G_eta x.
 
@@ -619,7 +323,7 @@ def _assemble(
     N than the pointwise derivatives, which carry the weakly imposed Dv, eta != 0.
     """
     N, alpha, beta, k2 = params.N, params.alpha, params.beta, params.k2
-    forms = _weak_forms(params, discretisation, G_v, G_eta)
+    forms = weak_forms(params, disc, G_v, G_eta)
     os_mass_lu = sla.lu_factor(forms.os_mass[:, layout.velocity])
 
     n = layout.size
@@ -632,7 +336,7 @@ def _assemble(
 
     wall = wall_derivative_values(N, 2)
     d2v_wall, deta_wall = wall[2] @ G_v, wall[1] @ G_eta
-    if layout.weak:  # the fluxes of the Nitsche forms (_galerkin), consistent with the penalty
+    if layout.weak:  # the fluxes of the Nitsche forms (galerkin_forms), consistent with the penalty
         g_v, g_eta = forms.penalties
         d2v_wall = d2v_wall - OUTWARD_NORMAL * g_v * (wall[1] @ G_v)
         deta_wall = deta_wall - OUTWARD_NORMAL * g_eta * (wall[0] @ G_eta)
@@ -661,10 +365,10 @@ def build_model(
     """
     if outputs not in OUTPUT_CHOICES:
         raise ValueError(f"outputs must be one of {OUTPUT_CHOICES}, got {outputs!r}")
-    weak = discretisation == "weak"
-    N, layout = params.N, StateLayout(params.N, weak)
-    G_v, G_eta = internal_velocity_map(N, weak), internal_vorticity_map(N, weak)
-    A_g, B_g, shear, forms = _assemble(params, layout, G_v, G_eta, discretisation)
+    disc = decode_discretisation(discretisation)
+    N, layout = params.N, StateLayout(params.N, disc.weak)
+    G_v, G_eta = internal_velocity_map(N, disc.weak), internal_vorticity_map(N, disc.weak)
+    A_g, B_g, shear, forms = _assemble(params, layout, G_v, G_eta, disc)
     if outputs == "both":
         C_g = np.vstack([shear["streamwise"], shear["spanwise"]])
     else:
