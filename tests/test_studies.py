@@ -1,4 +1,4 @@
-"""Studies over (alpha, beta, R): maps, resolution, optimum, scaling, robustness (issue 12).
+"""Studies over (alpha, beta, R): maps, resolution, optimum, scaling (issue 12).
 
 Small grids and N only; the full studies run in the workflow (``make studies``).
 """
@@ -18,7 +18,6 @@ from poiseuille_control import study_stages as stages
 from poiseuille_control.artefacts import read_h5, write_h5
 from poiseuille_control.bounds import closed_loop_bound, open_loop_bound
 from poiseuille_control.cli import main
-from poiseuille_control.energy import energy_factor
 from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqr, solve_care
 
@@ -222,55 +221,6 @@ def test_scaling_merge_fits_exponents_and_finds_where_the_lqr_stops_stabilising(
     lines = csv.read_text().splitlines()
     assert lines[0].startswith("system,reynolds,alpha,beta,theta,t_max,t_max_over_R,N")
     assert len(lines) == 1 + len(R) + len(lqr_R)
-
-
-# --- robustness -----------------------------------------------------------------------
-
-@cache
-def _design(N: int = 20):
-    model = build_model(FlowParameters(0.0, 2.044, 5000.0, N), "both", shear_stress=True)
-    return st.design_controllers(model, 128.0, 2.0**-6, "tuned-outer")
-
-
-def test_zero_estimate_bound_of_a_state_feedback_loop_is_its_diachronic_bound():
-    d = _design()
-    A_cl = d.model.closed_loop(d.K_complex)
-    theta, t_max = st.zero_estimate_bound(A_cl, energy_factor(d.model, "internal"), 0.5, 800.0)
-    bound = closed_loop_bound(d.model, d.K_complex)
-    assert theta == pytest.approx(bound.theta, rel=1e-8)
-    assert t_max == pytest.approx(bound.t_max, abs=1e-3)
-
-
-def test_off_design_at_the_design_point_is_the_design():
-    d = _design()
-    x0 = closed_loop_bound(d.model, d.K_complex).x_worst
-    od = st.off_design(d, 5000.0, 1.0, 600.0, x0)
-    assert od.lqr_theta == pytest.approx(closed_loop_bound(d.model, d.K_complex).theta,
-                                         rel=1e-12)
-    M = d.model.estimator_loop(d.L_complex, d.K_complex)
-    assert od.lqg_growth == pytest.approx(np.linalg.eigvals(M).real.max(), rel=1e-10)
-    # the worst zero-estimate initial state grows at least as much as the paper's one
-    assert 1.0 < od.lqg_peak <= od.lqg_theta
-    # sensors reading the design's C or the plant's are the same thing at the design point
-    assert st.lqg_growth(d, 5000.0, "design") == pytest.approx(od.lqg_growth, rel=1e-10)
-
-
-def test_stable_range_ends_are_roots_of_the_growth_rate():
-    def growth(R):
-        return (R - 7000.0) * (R - 2500.0) / 1e8  # stable for 2500 < R < 7000
-
-    R = [1000.0, 4000.0, 5000.0, 9000.0]
-    lo, hi = st.stable_range(R, [growth(r) for r in R], 5000.0, growth)
-    assert lo == pytest.approx(2500.0, rel=1e-6) and hi == pytest.approx(7000.0, rel=1e-6)
-    assert st.stable_range(R, [growth(r) for r in R], 5000.0) == (4000.0, 5000.0)
-    assert all(math.isnan(x) for x in st.stable_range(R, [1.0] * 4, 5000.0))
-
-
-def test_estimator_loop_needs_the_same_N():
-    d = _design()
-    other = build_model(FlowParameters(0.0, 2.044, 3000.0, 24), "both", shear_stress=True)
-    with pytest.raises(ValueError, match="plant N = 24 differs from design N = 20"):
-        d.model.estimator_loop(d.L_complex, d.K_complex, other)
 
 
 def test_lqr_fallback_solves_once_and_gives_the_same_gain():

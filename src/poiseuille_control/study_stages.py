@@ -19,31 +19,33 @@ from .artefacts import read_h5, write_h5
 from .atomic import write_text
 from .bounds import closed_loop_bound
 from .model import DISCRETISATIONS, FlowParameters, build_model
+from .robustness import (
+    Design,
+    OffDesign,
+    design_controllers,
+    lqg_growth,
+    lqr_growth,
+    off_design,
+    stable_range,
+)
 from .studies import (
     EXCLUDED,
     FAILED,
     OK,
     STATUS_NAMES,
     UNSTABLE,
-    Design,
-    OffDesign,
     Progress,
     Resolution,
     converged_optimum,
     converged_resolution,
-    design_controllers,
-    lqg_growth,
-    lqr_growth,
     map_maximum,
     map_resolution,
     map_row,
     merge_rows,
-    off_design,
     parse_axis_label,
     point_function,
     power_law,
     refine_from_grid,
-    stable_range,
 )
 from .tables import to_csv
 
