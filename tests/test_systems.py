@@ -23,6 +23,9 @@ def test_lqr_gain_equals_python_control_lqr(small):
     np.testing.assert_allclose(regulator.K, K, rtol=1e-6, atol=1e-8 * np.abs(K).max())
     np.testing.assert_allclose(np.sort_complex(lqr_loop(model, regulator).poles()),
                                np.sort_complex(poles), rtol=1e-6)
+    # Regulator.poles are those of the complex model: the real split has each and its conjugate
+    both = np.concatenate([regulator.poles, regulator.poles.conj()])
+    np.testing.assert_allclose(np.sort_complex(both), np.sort_complex(poles), rtol=1e-6)
 
 
 def test_plant_and_loops(small):

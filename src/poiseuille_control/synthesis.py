@@ -165,13 +165,15 @@ def _to_paper_basis(model: PlantModel, P_internal: NDArray) -> NDArray:
 
 @dataclass(frozen=True)
 class Regulator:
-    """LQR state feedback u = -K x for the real-split paper states (eq. 8)."""
+    """LQR state feedback u = -K x for the real-split paper states (eq. 8): the gain, the
+    Riccati solution and the closed-loop poles, as python-control's lqr returns K, S, E."""
 
     K: NDArray[np.float64]
     P: NDArray[np.float64]
     riccati: RiccatiSolution
     paper_basis_residual: float
     r: float
+    poles: NDArray[np.complex128]  # eigenvalues of A - B K (the complex model)
 
     @property
     def K_complex(self) -> NDArray[np.complex128]:
@@ -204,7 +206,9 @@ def lqr(
     A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)
     paper_residual = riccati_residual(A_p, B_p, energy_matrix_real(model), R_r, P)
     K = np.linalg.solve(R_r, B_p.T @ P)
-    return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)
+    poles = np.linalg.eigvals(model.closed_loop(complex_form(K)))
+    return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r,
+                     poles=poles)
 
 
 PROCESS_NOISE_CHOICES = ("tuned", "tuned-outer", "uniform", "tuned-outer-walls", "uniform-walls")
