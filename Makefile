@@ -67,7 +67,7 @@ readme: paper
 # The lint test checks that `snakemake --lint` reports only the exceptions documented in
 # workflow/README.md, and that snakefmt leaves the workflow files unchanged.
 lint: $(STAMP)
-	$(BIN)/ruff check src tests workflow benchmarks studies
+	$(BIN)/ruff check src tests workflow benchmarks research
 	$(BIN)/snakefmt --check Snakefile workflow
 	$(THREAD_ENV) $(BIN)/python -m pytest -q tests/test_lint.py
 

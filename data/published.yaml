@@ -2,7 +2,7 @@
 # plane Poiseuille flow - the transient behaviour", Int. J. Control 80(12).
 # Transcribed by hand from the paper; the comment beside each value names where it is printed
 # (section, table, figure or the nomenclature list). Read by the workflow (config key
-# `published`), the tests (tests/conftest.py) and studies/lqe_readings.py; nothing copies
+# `published`), the tests (tests/conftest.py) and research/lqe_readings.py; nothing copies
 # these numbers into an output. Times in units of h / U_cl.
 case:                                   # the test case, section 3 ("alpha = 0, beta = 2.044, R = 5000")
   alpha: 0.0                            # section 3

@@ -31,7 +31,7 @@ synthesis.solve_care of the package are used, on plain matrices):
 * Energy E = (1/8) int |v|^2 + (|Dv|^2 + |eta|^2)/k^2 of the discrete field (slip included),
   Gauss-Legendre with N + 4 nodes (all integrals exact).
 
-Usage: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python studies/weak_noslip_prototype.py
+Usage: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python research/weak_noslip_prototype.py
 (about a minute).  Prints Markdown tables (kept in docs/weak_noslip.md).
 """
 

@@ -22,7 +22,7 @@ relative Riccati residual and the slowest estimator pole max Re eig(A - LC).
 Everything is computed by the package's public API (synthesis.lqe/lqr, bounds, linsim,
 readings); this file only chooses the readings and prints the tables.
 
-Usage: ``OPENBLAS_NUM_THREADS=1 python studies/lqe_readings.py [--N 100]
+Usage: ``OPENBLAS_NUM_THREADS=1 python research/lqe_readings.py [--N 100]
 [--discretisation galerkin] [--no-convergence]`` (about 7 minutes on one core at N = 100);
 prints Markdown (kept in docs/lqe_readings.md).
 """

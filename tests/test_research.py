@@ -1,4 +1,4 @@
-"""studies/ run on the public API: a smoke run at small N keeps them from rotting."""
+"""research/ scripts run on the public API: a smoke run at small N keeps them from rotting."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 def test_lqe_readings_study_runs_and_its_equivalent_readings_agree():
     result = subprocess.run(
-        [sys.executable, str(REPO / "studies" / "lqe_readings.py"), "--N", "12",
+        [sys.executable, str(REPO / "research" / "lqe_readings.py"), "--N", "12",
          "--no-convergence"], capture_output=True, text=True, timeout=120,
         env=os.environ | {"OPENBLAS_NUM_THREADS": "1"},
     )
