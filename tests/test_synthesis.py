@@ -182,6 +182,20 @@ def test_lqe_on_the_control_by_velocity_plant_leaves_the_walls_alone():
                                np.sort_complex(np.linalg.eigvals(A_err)), rtol=1e-9)
 
 
+def test_regulator_and_estimator_poles_are_their_error_and_closed_loop_eigenvalues():
+    """Both designs return gain, Riccati solution and poles; the slowest estimator pole is
+    the complex eigenvalue of A - LC of largest real part."""
+    m = paper_model(16, "both")
+    reg, est = synthesis.lqr(m, 128.0), synthesis.lqe(m, 2**-6, "tuned-outer")
+    np.testing.assert_allclose(np.sort_complex(reg.poles),
+                               np.sort_complex(np.linalg.eigvals(m.closed_loop(reg.K_complex))),
+                               rtol=1e-9)
+    assert np.all(reg.poles.real < 0) and reg.P.shape == reg.riccati.P.shape
+    slowest = est.slowest_pole
+    assert isinstance(slowest, complex) and slowest in est.poles
+    assert slowest.real == est.poles.real.max()
+
+
 def test_lqe_residual_threshold_can_be_lifted_but_not_silently_missed():
     m = paper_model(16)
     with pytest.raises(RiccatiAccuracyError, match=r"s = 0.5, N = 16"):

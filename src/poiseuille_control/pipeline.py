@@ -47,7 +47,8 @@ EPSILON_SAMPLES = 300
 
 
 def _bound_datasets(bound: FlowBound, n_samples: int = EPSILON_SAMPLES) -> dict:
-    """theta, t_max, x_worst and epsilon(t) with its Frobenius bounds on [0, 3 t_max]."""
+    """theta, t_max, x_worst, the eigenvalues, and epsilon(t) with its Frobenius bounds on
+    [0, max(3 t_max, 10)] (ten time units at least, so that a t_max near 0 still has a curve)."""
     horizon = max(3.0 * bound.t_max, 10.0)
     t = np.linspace(0.0, horizon, n_samples)
     lower, upper = bound.transient.frobenius_bounds(t)
@@ -124,12 +125,11 @@ def lqe_stage(model_path: str, output: str, s: float, process_noise: str) -> Non
     model = load_model(model_path)
     est = lqe(model, float(s), process_noise)
     A_err = model.estimator_error(est.L_complex)
-    poles = est.poles
     error_bound = diachronic_bound(A_err, factor=energy_factor(model, "internal"))
     write_h5(
         output,
         {"L_complex": est.L_complex, "residual": est.riccati.residual,
-         "slowest_pole": poles[np.argmax(poles.real)], "theta_error": error_bound.theta,
+         "slowest_pole": est.slowest_pole, "theta_error": error_bound.theta,
          "t_error": error_bound.t_max},
         {"s": float(s), "process_noise": process_noise, "N": model.params.N,
          "solver": est.riccati.solver, "residuals": json.dumps(est.riccati.residuals)},
@@ -313,10 +313,9 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
         for s in s_values:
             est = lqe(model, float(s), kind)
             sim = simulate_estimator(model, est.L_complex, x0, dt, t_end)
-            poles = est.poles
             for key, value in (("theta_est", sim["E_est"].max()),
                                ("theta_error", sim["E_error"].max()),
-                               ("slowest_pole", poles.real.max()),
+                               ("slowest_pole", est.slowest_pole),
                                ("residual", est.riccati.residual)):
                 data.setdefault(f"{kind}/{key}", []).append(value)
     data["s"] = list(map(float, s_values))

@@ -277,6 +277,11 @@ class Estimator:
     process_noise: str
     poles: NDArray[np.complex128]  # eigenvalues of A - L C, as python-control's lqe returns
 
+    @property
+    def slowest_pole(self) -> complex:
+        """The estimator pole of largest real part (complex, as every artefact stores it)."""
+        return complex(self.poles[np.argmax(self.poles.real)])
+
 
 def lqe(
     model: PlantModel, s: float, process_noise_kind: str = "tuned",

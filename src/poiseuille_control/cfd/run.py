@@ -25,7 +25,6 @@ from .solver import ChannelSolver
 from .stability import instability_onset
 
 _BASE_KEYS = ("t", "E_mesh", "E_mode", "E_other", "vu", "vl")
-_PARAM_KEYS = ("reynolds", "dt", "ny", "nz", "beta", "stretching")
 
 
 @runtime_checkable

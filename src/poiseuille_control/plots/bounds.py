@@ -55,7 +55,7 @@ def figure_lqe_sweep(data: dict, stem) -> None:
             axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3, label=label)
             axes[1].loglog(d["s"], d[f"{kind}/theta_error"], style, marker="o", ms=3,
                            label=label)
-            axes[2].semilogx(d["s"], d[f"{kind}/slowest_pole"], style, marker="o", ms=3,
+            axes[2].semilogx(d["s"], np.real(d[f"{kind}/slowest_pole"]), style, marker="o", ms=3,
                              label=label)
     axes[0].set_ylabel(r"$\max_t E_{est}$")
     axes[1].set_ylabel(r"$\max_t E_{error}$")
