@@ -6,11 +6,14 @@ import scipy.linalg as sla
 
 from poiseuille_control.bounds import (
     UnstableSystemError,
+    closed_loop_bound,
     diachronic_bound,
     open_loop_bound,
     transient_bound,
+    walls_at_rest_bound,
 )
 from poiseuille_control.energy import reference_energy, state_energy
+from poiseuille_control.synthesis import lqr
 
 from .conftest import paper_model
 
@@ -139,3 +142,45 @@ def test_worst_initial_condition_and_E0(published):
     x_full = np.concatenate([x_t, [0, 0]])
     assert state_energy(m, x_full) == pytest.approx(b.theta, rel=1e-6)
     assert reference_energy(m, b.x_worst) == pytest.approx(published["text"]["E0"], rel=0.01)
+
+
+@pytest.mark.parametrize("method", ["eigensystem", "expm"])
+def test_bound_over_an_initial_subspace_is_the_brute_force_maximum(method):
+    """epsilon over x(0) in span(P): sigma_max^2 of L expm(A t) P (L P)^+ on a dense grid."""
+    rng = np.random.default_rng(7)
+    n = 5
+    if method == "expm":  # defective: a Jordan block takes the well-conditioned fallback
+        A = -np.eye(n) + np.diag(np.ones(n - 1), 1) + 0.3 * np.diag(np.ones(n - 2), 2)
+    else:
+        A = -np.diag(rng.uniform(0.2, 1.0, n)) + np.triu(rng.standard_normal((n, n)), 1) * 3
+    Q = random_spd(n, rng)
+    P = np.eye(n)[:, [0, 2, 3]]
+    full = transient_bound(A, Q)
+    assert full.method == method
+    part = full.restricted(P).search()
+    L = sla.cholesky(Q, lower=False)
+    U, _ = np.linalg.qr(L @ P)  # orthonormal energy basis of the subspace
+    times = np.linspace(0, 12, 6001)
+    eps = np.array([np.linalg.norm(L @ sla.expm(A * t) @ np.linalg.solve(L, U), 2) ** 2
+                    for t in times])
+    assert part.theta == pytest.approx(eps.max(), rel=1e-6)
+    assert part.theta <= full.search().theta * (1 + 1e-12)
+    # the worst initial state lies in the subspace and attains theta
+    x = part.x_worst
+    assert np.allclose(x[[1, 4]], 0, atol=1e-10 * np.abs(x).max())
+    x_t = sla.expm(A * part.t_max) @ x
+    assert (x_t.conj() @ Q @ x_t).real / (x.conj() @ Q @ x).real == pytest.approx(part.theta,
+                                                                                 rel=1e-8)
+
+
+def test_walls_at_rest_bound_compares_lqr_with_the_open_loop_on_the_same_states():
+    m = paper_model(24)
+    ol = open_loop_bound(m)
+    # the open loop starts with the walls at rest anyway: the restriction changes nothing
+    assert walls_at_rest_bound(m).theta == pytest.approx(ol.theta, rel=1e-10)
+    K = lqr(m, 128.0).K_complex
+    every, rest = closed_loop_bound(m, K), walls_at_rest_bound(m, K)
+    assert rest.theta <= every.theta
+    np.testing.assert_allclose(rest.x_worst[m.layout.wall], 0, atol=1e-12)
+    assert walls_at_rest_bound(m, K, every).theta == pytest.approx(rest.theta, rel=1e-10)
+

@@ -71,6 +71,10 @@ def test_coarse_map_equals_single_point_bound_calls(capsys):
           "--system", "lqr", "--r", "128", "--json"])
     cli = json.loads(capsys.readouterr().out)
     assert lqr_map["theta"][0, 0] == pytest.approx(cli["theta"], rel=1e-9)
+    # the control map's ratio compares like with like: theta_LQR from walls at rest, which
+    # initial wall velocities can only raise; the open loop has nothing to restrict
+    assert lqr_map["theta_rest"][0, 0] <= lqr_map["theta"][0, 0]
+    np.testing.assert_array_equal(ol["theta_rest"], ol["theta"])
 
 
 def test_unstable_points_are_kept_with_their_growth_rate():

@@ -47,6 +47,11 @@ def test_studies_write_artefact_csv_and_figure_each(studied):
     grid, attrs = read_h5(studied / "results/studies/growth_map.h5")
     assert int(attrs["N"]) == int(grid["resolution/N"])  # N from the convergence check
     assert grid["resolution/changes"][-1] <= grid["resolution/tolerance"]
+    control, _ = read_h5(studied / "results/studies/control_map.h5")
+    ok = np.isfinite(control["theta_ratio"])
+    assert ok.any()  # the ratio divides the bounds over the same (walls-at-rest) states
+    np.testing.assert_allclose(control["theta_ratio"][ok],
+                               (control["theta_rest"] / control["open_loop_theta"])[ok])
 
 
 def test_workflow_map_equals_the_unchunked_map(studied):

@@ -25,7 +25,7 @@ on sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -65,6 +65,25 @@ class TransientBound:
     theta: float = float("nan")
     t_max: float = float("nan")
     x_worst: NDArray | None = None
+    # orthonormal columns (energy coordinates) spanning the admissible initial states, or None
+    _initial: NDArray | None = field(default=None, repr=False)
+
+    def restricted(self, initial_states: NDArray) -> TransientBound:
+        """The bound of the same system over the initial states in the span of the columns
+        of ``initial_states`` only: epsilon(t) = max E(t) / E(0) over x(0) in that subspace.
+
+        With Z the subspace in energy coordinates (z = R Psi^-1 x, so E = |z|^2) and U an
+        orthonormal basis of it, epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet
+        searched: call :meth:`search`.
+        """
+        Z = np.linalg.solve(self._basis, np.asarray(initial_states, dtype=complex))
+        U, _ = np.linalg.qr(Z)
+        return replace(self, theta=float("nan"), t_max=float("nan"), x_worst=None,
+                       _initial=U)
+
+    @cached_property
+    def _R_inv_initial(self) -> NDArray:
+        return self._R_inv if self._initial is None else self._R_inv @ self._initial
 
     def propagator(self, t: float) -> NDArray:
         """Q^1/2 e^{At} Q^-1/2 in an orthonormal energy basis (its 2-norm squared is epsilon)."""
@@ -72,19 +91,23 @@ class TransientBound:
             return sla.expm(self._A_tilde * t)
         return (self._R * np.exp(self.eigenvalues * t)[None, :]) @ self._R_inv
 
-    def _propagator_rows(self, t: float) -> NDArray:
-        """The rows of :meth:`propagator` that modes still alive at time t can reach.
+    def _propagator_rows(self, t: float, restricted: bool = True) -> NDArray:
+        """The rows of :meth:`propagator` that modes still alive at time t can reach (its
+        columns on the admissible initial states, unless ``restricted`` is False).
 
         Eigenvalues are sorted slowest first and R is upper triangular, so once the modes
         k.. have decayed below NEGLIGIBLE, R e^{Lambda t} R^-1 = [R_kk e^{Lambda_k t} R^-1_k.; 0]:
         the same singular values from a k x n matrix.
         """
+        restricted = restricted and self._initial is not None
         if self._A_tilde is not None:
-            return self.propagator(t)
+            Phi = self.propagator(t)
+            return Phi @ self._initial if restricted else Phi
+        R_inv = self._R_inv_initial if restricted else self._R_inv
         decay = np.exp(self.eigenvalues * t)
         alive = np.flatnonzero(np.abs(decay) * self._mode_weights >= NEGLIGIBLE)
         k = alive[-1] + 1 if alive.size else 1
-        return (self._R[:k, :k] * decay[None, :k]) @ self._R_inv[:k]
+        return (self._R[:k, :k] * decay[None, :k]) @ R_inv[:k]
 
     @cached_property
     def _mode_weights(self) -> NDArray:
@@ -102,21 +125,23 @@ class TransientBound:
             A_tilde = (self._R * self.eigenvalues[None, :]) @ self._R_inv
         return float(sla.eigvalsh(0.5 * (A_tilde + A_tilde.conj().T), check_finite=False)[-1])
 
-    def epsilon(self, t: float | NDArray) -> float | NDArray:
-        """Synchronic transient energy bound epsilon(t) (eq. 20), scalar or array of t.
+    def epsilon(self, t: float | NDArray, restricted: bool = True) -> float | NDArray:
+        """Synchronic transient energy bound epsilon(t) (eq. 20), scalar or array of t (over
+        the admissible initial states, unless ``restricted`` is False).
 
         sigma_max^2(Phi) is the largest eigenvalue of the k x k Gram matrix Phi Phi^H: the
         same number as the SVD's to round-off relative to epsilon, at a third of the cost.
         """
         times = np.atleast_1d(np.asarray(t, dtype=float))
-        values = np.array([_largest_gram_eigenvalue(self._propagator_rows(ti)) for ti in times])
+        values = np.array([_largest_gram_eigenvalue(self._propagator_rows(ti, restricted))
+                           for ti in times])
         return float(values[0]) if np.ndim(t) == 0 else values
 
     def frobenius_bounds(self, t: float | NDArray) -> tuple[NDArray, NDArray]:
         """Lower and upper bounds ||Phi||_F^2 / n <= epsilon <= ||Phi||_F^2 (figure 2)."""
         times = np.atleast_1d(np.asarray(t, dtype=float))
         fro = np.array([np.linalg.norm(self._propagator_rows(ti), "fro") ** 2 for ti in times])
-        n = self._R.shape[0]
+        n = self._R.shape[0] if self._initial is None else self._initial.shape[1]
         return fro / n, fro
 
     def worst_initial_condition(self, t: float) -> NDArray:
@@ -125,7 +150,8 @@ class TransientBound:
         Real when A is real: the top singular subspace of a real map contains real vectors.
         """
         _, _, vh = np.linalg.svd(self._propagator_rows(t))
-        x = self._basis @ vh[0].conj()
+        basis = self._basis if self._initial is None else self._basis @ self._initial
+        x = basis @ vh[0].conj()
         if self._real:
             parts = np.stack([x.real, x.imag])
             gram = (self._factor @ parts.T).T @ (self._factor @ parts.T)
@@ -138,11 +164,13 @@ class TransientBound:
 
         Rigorous whatever the conditioning: e^{A(jT + s)} = (e^{AT})^j e^{As} and the norm is
         sub-multiplicative, so epsilon(jT + s) <= epsilon(T)^j epsilon(s) < max_[0,T] epsilon.
+        Over restricted initial states the factor epsilon(T) is the unrestricted one: the
+        state at T has left the subspace.
         """
         T = 1.0 / max(-self.eigenvalues.real.max(), 1e-300)
         T = min(T, 1.0 / max(np.abs(self.eigenvalues).min(), 1e-300))
         for _ in range(HORIZON_DOUBLINGS):
-            if self.epsilon(T) < 1.0:
+            if self.epsilon(T, restricted=False) < 1.0:
                 return T
             T *= 2.0
         raise RuntimeError(f"epsilon(t) did not fall below 1 by t = {T:.4g}")
@@ -333,7 +361,10 @@ def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
     control-by-velocity form); the energy is the model's Q restricted to them.
     """
     factor = energy_factor(model, "internal")[:, states]
-    bound = diachronic_bound(A_internal, factor=factor)
+    return _flow_result(model, states, diachronic_bound(A_internal, factor=factor))
+
+
+def _flow_result(model, states: slice, bound: TransientBound) -> FlowBound:
     x_internal = np.zeros(model.layout.size, dtype=complex)
     x_internal[states] = bound.x_worst
     x_worst = _phase_vorticity_real(model, model.to_paper @ x_internal)
@@ -351,3 +382,25 @@ def closed_loop_bound(model, K_complex: NDArray) -> FlowBound:
     ``K_complex`` acts on the complex paper states (see ``Regulator.K_complex``).
     """
     return flow_bound(model, *model.bound_system(K_complex))
+
+
+def walls_at_rest_bound(model, K_complex: NDArray | None = None,
+                        bound: FlowBound | None = None) -> FlowBound:
+    """theta of the system of :meth:`PlantModel.bound_system` over the initial states with the
+    walls at rest (v_u = v_l = 0 at t = 0), the initial states of theta_OL.
+
+    theta_LQR over all states (:func:`closed_loop_bound`) includes initial wall velocities,
+    which the open loop cannot have; this one compares like with like (control map).  For
+    the open loop (``K_complex`` None) it is theta_OL itself.  ``bound``, the same system's
+    unrestricted bound, saves the eigendecomposition.
+    """
+    A, states = model.bound_system(K_complex)
+    if bound is None:
+        transient = transient_bound(A, factor=energy_factor(model, "internal")[:, states])
+    else:
+        transient = bound.transient
+    indices = np.arange(model.layout.size)[states]
+    at_rest = ~np.isin(indices, np.arange(model.layout.size)[model.layout.wall])
+    initial = np.eye(len(indices))[:, at_rest]
+    return _flow_result(model, states, transient.restricted(initial).search())
+

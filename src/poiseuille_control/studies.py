@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize
 
-from .bounds import UnstableSystemError, closed_loop_bound, open_loop_bound
+from .bounds import UnstableSystemError, closed_loop_bound, open_loop_bound, walls_at_rest_bound
 from .model import DISCRETISATIONS, FlowParameters, build_model
 from .synthesis import RiccatiAccuracyError, lqr
 
@@ -107,6 +107,8 @@ class PointResult:
 
     ``status``: OK; UNSTABLE (theta = inf, growth_rate > 0 says how fast); EXCLUDED
     (alpha = beta = 0); FAILED (no Riccati solution met the residual check).
+    ``theta_rest``: theta over the initial states with the walls at rest
+    (:func:`bounds.walls_at_rest_bound`), the open loop's own; equal to theta for it.
     """
 
     theta: float
@@ -114,6 +116,7 @@ class PointResult:
     growth_rate: float
     status: int
     residual: float = math.nan
+    theta_rest: float = math.nan
 
 
 EXCLUDED_POINT = PointResult(math.nan, math.nan, math.nan, EXCLUDED)
@@ -134,14 +137,16 @@ def open_loop_point(alpha: float, beta: float, reynolds: float, N: int,
     try:
         bound = open_loop_bound(model)
     except UnstableSystemError:
-        return PointResult(math.inf, math.nan, growth_rate(model.bound_system()[0]), UNSTABLE)
+        return PointResult(math.inf, math.nan, growth_rate(model.bound_system()[0]), UNSTABLE,
+                           theta_rest=math.inf)
     return PointResult(bound.theta, bound.t_max,
-                       float(bound.transient.eigenvalues.real.max()), OK)
+                       float(bound.transient.eigenvalues.real.max()), OK, theta_rest=bound.theta)
 
 
 def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float,
               discretisation: str = DISCRETISATIONS[0]) -> PointResult:
-    """theta_LQR of A - BK with K designed for this very (alpha, beta, R) (eq. 6-8)."""
+    """theta_LQR of A - BK with K designed for this very (alpha, beta, R) (eq. 6-8), over all
+    states and over those with the walls at rest."""
     if alpha == 0 and beta == 0:
         return EXCLUDED_POINT
     model = build_model(FlowParameters(float(alpha), float(beta), float(reynolds), int(N)),
@@ -155,9 +160,10 @@ def lqr_point(alpha: float, beta: float, reynolds: float, N: int, r: float,
         bound = closed_loop_bound(model, reg.K_complex)
     except UnstableSystemError:
         growth = growth_rate(model.bound_system(reg.K_complex)[0])
-        return PointResult(math.inf, math.nan, growth, UNSTABLE, residual)
+        return PointResult(math.inf, math.nan, growth, UNSTABLE, residual, math.inf)
+    rest = walls_at_rest_bound(model, reg.K_complex, bound)
     return PointResult(bound.theta, bound.t_max, float(bound.transient.eigenvalues.real.max()),
-                       OK, residual)
+                       OK, residual, rest.theta)
 
 
 PointFunction = Callable[[float, float], PointResult]
@@ -177,7 +183,7 @@ def point_function(system: str, reynolds: float, N: int, r: float | None = None,
 
 # --- maps -----------------------------------------------------------------------------
 
-MAP_FIELDS = ("theta", "t_max", "growth_rate", "status", "residual")
+MAP_FIELDS = ("theta", "t_max", "growth_rate", "status", "residual", "theta_rest")
 
 
 def map_row(point: PointFunction, alpha: float, betas: Sequence[float],

@@ -115,7 +115,8 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
                     paper_point: Sequence[float], r: float | None = None,
                     open_loop: str | None = None,
                     discretisation: str = DISCRETISATIONS[0]) -> None:
-    """Growth map (system 'ol') or control map ('lqr'; with ``open_loop``, theta_LQR/theta_OL).
+    """Growth map (system 'ol') or control map ('lqr'; with ``open_loop``, the ratio
+    theta_LQR / theta_OL over the same initial states, the walls at rest).
 
     The artefact holds the maps [alpha, beta], the status of each point (ok, unstable with
     its growth rate, excluded alpha = beta = 0, synthesis-failed), the grid maximum, the
@@ -137,7 +138,7 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
                      "optimum/theta": best.point.theta, "optimum/t_max": best.point.t_max,
                      "optimum/evaluations": best.evaluations,
                      "optimum/converged": best.success}
-    columns = ["alpha", "beta", "theta", "t_max", "growth_rate", "status"]
+    columns = ["alpha", "beta", "theta", "t_max", "growth_rate", "status", "theta_walls_at_rest"]
     ratio = None
     if open_loop is not None:
         ol, ol_attrs = read_h5(open_loop)
@@ -145,7 +146,8 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
                 and np.array_equal(ol["beta"], data["beta"])):
             raise ValueError(f"{open_loop} is on another grid than the control map")
         both = (data["status"] == OK) & (ol["status"] == OK)
-        ratio = np.where(both, data["theta"] / np.where(both, ol["theta"], 1.0), np.nan)
+        # like with like: theta_OL's initial states have the walls at rest
+        ratio = np.where(both, data["theta_rest"] / np.where(both, ol["theta"], 1.0), np.nan)
         datasets["theta_ratio"] = ratio
         datasets["open_loop_theta"] = ol["theta"]
         datasets["open_loop_N"] = int(ol_attrs["N"])
@@ -159,7 +161,7 @@ def map_merge_stage(resolution: str, output: str, csv: str, system: str, reynold
     for i, alpha in enumerate(data["alpha"]):
         for j, beta in enumerate(data["beta"]):
             row = [alpha, beta] + [data[k][i, j] for k in ("theta", "t_max", "growth_rate")]
-            row.append(STATUS_NAMES[int(data["status"][i, j])])
+            row += [STATUS_NAMES[int(data["status"][i, j])], data["theta_rest"][i, j]]
             if ratio is not None:
                 row += [datasets["open_loop_theta"][i, j], ratio[i, j]]
             rows.append(row)

@@ -71,7 +71,8 @@ def _map_title(d: dict, what: str) -> str:
 def _map_panels(d: dict, what: str, panels: list[tuple], stem) -> None:
     """One map figure: side by side, each panel (values, colour-bar label, title, the map
     whose points to mark) as log contours over (alpha, beta)."""
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.0))
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.0 * len(panels), 5.0), squeeze=False)
+    axes = axes[0]
     fig.suptitle(_map_title(d, what), fontsize=10)
     for ax, (values, label, title, marked) in zip(axes, panels, strict=False):
         _log_contours(fig, ax, d, values, label)
@@ -90,13 +91,18 @@ def growth_map_figure(data: dict, stem) -> None:
 
 
 def control_map_figure(data: dict, stem) -> None:
-    """log theta_LQR over (alpha, beta), each point its own LQR, and theta_LQR / theta_OL."""
+    """log theta_LQR over (alpha, beta), each point its own LQR: over every initial state,
+    over those with the walls at rest, and the latter over theta_OL (same initial states)."""
     d = data["map"]
-    panels = [(d["theta"], "θ_LQR (log scale)", "θ_LQR of A − BK", d)]
+    unmarked = {k: v for k, v in d.items() if not k.startswith("optimum/")}
+    panels = [(d["theta"], "θ_LQR (log scale)", "θ_LQR of A − BK, every initial state", d)]
+    if "theta_rest" in d:
+        panels.append((d["theta_rest"], "θ_LQR, walls at rest (log scale)",
+                       "θ_LQR over initial states with the walls at rest", unmarked))
     if "theta_ratio" in d:
-        panels.append((d["theta_ratio"], "θ_LQR / θ_OL (log scale)",
-                       f"θ_LQR / θ_OL (θ_OL at N = {int(d['open_loop_N'])})",
-                       {k: v for k, v in d.items() if not k.startswith("optimum/")}))
+        panels.append((d["theta_ratio"], "θ_LQR, walls at rest / θ_OL (log scale)",
+                       f"θ_LQR / θ_OL, both from walls at rest (θ_OL at N = "
+                       f"{int(d['open_loop_N'])})", unmarked))
     _map_panels(d, "LQR maximum transient energy growth θ_LQR over (α, β)", panels, stem)
 
 
