@@ -64,6 +64,9 @@ def _lqe(N: int) -> dict:
             "E_error": E - _estimate(N)}
 
 
+WALL_GROWTH = 0.08
+
+
 def _cfd(onset_signal: str = "none", estimate: bool = False, t_end: float = 2000.0) -> dict:
     t = np.arange(0.0, t_end + 1.0, 1.0)
     E = 2.2e-5 * _energy(100, t) / (1.0 + t / 100.0)
@@ -71,6 +74,10 @@ def _cfd(onset_signal: str = "none", estimate: bool = False, t_end: float = 2000
     attrs = {"status": "unstable" if unstable else "completed", "onset_signal": onset_signal,
              "onset": 0.7 * t_end if unstable else np.nan}
     run = {"attrs": attrs, "t": t, "E_mesh": E, "E_states": 0.6 * E}
+    # wall velocities: decaying, then (from the onset) growing at WALL_GROWTH
+    growth = np.exp(WALL_GROWTH * np.maximum(t - attrs["onset"], 0.0)) if unstable else 1.0
+    run["vu"] = 1e-3 * np.exp(-t / 200.0) * growth * (1 + 1j)
+    run["vl"] = -0.5 * run["vu"]
     if estimate:
         run["E_est"] = E * (1.0 - np.exp(-t / 30.0))
     return run
@@ -106,7 +113,8 @@ def synthetic(name: str) -> dict:
         "fig16": {"run": _cfd(estimate=True), "linear": _lqe(100)},
         "fig17": {"run": _cfd(), "linear": _lqr(100)},
         # growth detected, run completed / stopped early at the energy ceiling
-        "fig18": {"run": _cfd("E_mesh", estimate=True, t_end=1500.0), "linear": _lqe(100)},
+        "fig18": {"run": _cfd("wall_velocity", estimate=True, t_end=1500.0),
+                  "linear": _lqe(100)},
         "fig19": {"run": _cfd("energy ceiling", estimate=True, t_end=500.0),
                   "linear": _lqe(100)},
         "fig_lqe_sweep": {f"N{N}": _lqe_sweep(N) for N in (16, 24)},
@@ -124,6 +132,7 @@ def drawn(monkeypatch, tmp_path):
     captured = []
 
     def keep(fig, stem):
+        common.layout(fig)  # what save() does before writing
         fig.canvas.draw()  # lays out ticks and parses every mathtext string
         captured.append(fig)
 
@@ -175,11 +184,15 @@ def test_convergence_figures_show_differences_on_a_log_axis(drawn, name, key):
     assert len(lines) == len(data) - 1  # every N against the largest
     x_name = "r" if name == "fig01" else "t"
     for line, N in zip(lines, sorted(data)[:-1], strict=True):
-        expected = np.abs(data[N][key] - data[ref][key])
+        # relative differences: pointwise, or (estimates, which start at zero) to the peak
+        scale = np.abs(data[ref][key]).max() if key == "E_est" else np.abs(data[ref][key])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            expected = np.abs(data[N][key] - data[ref][key]) / scale
         np.testing.assert_allclose(line.get_xdata(), data[ref][x_name])
         # agreement to round-off is left out of the log axis (NaN)
         shown = line.get_ydata()
-        assert np.all(np.isnan(shown) == (expected <= common.ROUND_OFF * np.abs(data[ref][key])))
+        assert np.all(np.isnan(shown) == ~(expected > common.ROUND_OFF))
+        assert f"largest {np.nanmax(shown):.1e}" in line.get_label()
         np.testing.assert_allclose(shown[np.isfinite(shown)], expected[np.isfinite(shown)],
                                    rtol=1e-12)
     # the differences shrink with N, as the synthetic curves converge
@@ -207,9 +220,11 @@ def _overlap(a, b) -> bool:
 @pytest.mark.parametrize("name", ["fig04", "fig05", "fig16", "fig17", "fig18", "fig19"])
 def test_legends_sit_beside_the_curves(drawn, name):
     fig = drawn(name)
-    ax = fig.axes[0]
-    legend = ax.get_legend()
-    assert not _overlap(legend.get_window_extent(), ax.get_window_extent())
+    for ax in fig.axes:  # figures 18-19 have a second panel, the wall velocity
+        legend = ax.get_legend()
+        if legend is not None:
+            assert not any(_overlap(legend.get_window_extent(), other.get_window_extent())
+                           for other in fig.axes)
 
 
 @pytest.mark.parametrize("name", ["fig03", "fig06", "fig07"])
@@ -252,6 +267,22 @@ def test_linear_and_nonlinear_curves_share_one_time_range(drawn, name):
         onsets = [line.get_xdata()[0] for line in fig.axes[0].get_lines()
                   if "unstable from" in line.get_label()]
         assert onsets == [pytest.approx(run["attrs"]["onset"])]
+
+
+def test_figure18_shows_the_wall_velocity_the_instability_criterion_watches(drawn):
+    """The lower panel: the wall-velocity amplitude, and the criterion's window from the
+    onset with the growth rate measured over it (the reason the run is called unstable)."""
+    fig = drawn("fig18")
+    run = synthetic("fig18")["run"]
+    wall = fig.axes[1]
+    (amplitude,) = [line for line in wall.get_lines() if line.get_label().startswith("non-")]
+    np.testing.assert_allclose(amplitude.get_ydata(),
+                               np.sqrt(np.abs(run["vu"]) ** 2 + np.abs(run["vl"]) ** 2)
+                               [run["t"] <= amplitude.get_xdata()[-1]])
+    (window,) = [p for p in wall.patches if "criterion window" in p.get_label()]
+    assert window.get_x() == pytest.approx(run["attrs"]["onset"])
+    rate = 1.0 / 200.0  # the synthetic decay, undone by WALL_GROWTH from the onset
+    assert f"= {WALL_GROWTH - rate:.3g}" in window.get_label()
 
 
 def test_figure17_shows_the_state_projected_energy(drawn):

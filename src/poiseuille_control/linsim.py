@@ -111,10 +111,10 @@ def simulate_estimator(
     """Plant and LQE estimator from zero initial estimates (section 5.1, figures 13-15).
 
     Open loop (K None; the plant's wall velocities stay zero) or LQG (eq. 17, u = -K x_hat).
-    Returns the plant energy E, the estimated energy E_est (eq. 28) and the error energy
-    E_error (eq. 29).  ``x_hat0`` (a paper state) replaces the zero initial estimate;
-    ``states=True`` adds the paper states "x" and "x_hat" (one row per sample) for energies
-    other than the full Q.
+    Returns the plant energy E, the estimated energy E_est (eq. 28), the error energy
+    E_error (eq. 29) and the plant's wall velocities [upper, lower] (zero in open loop).
+    ``x_hat0`` (a paper state) replaces the zero initial estimate; ``states=True`` adds the
+    paper states "x" and "x_hat" (one row per sample) for energies other than the full Q.
     """
     times, n_steps = _times(dt, t_end)
     n = model.layout.size
@@ -130,6 +130,7 @@ def simulate_estimator(
         "E": _energy(S, x),
         "E_est": _energy(S, x_hat),
         "E_error": _energy(S, error),
+        "wall_velocity": x[:, model.layout.wall],  # internal wall states are the paper's
     }
     if states:
         out["x"], out["x_hat"] = x @ model.to_paper.T, x_hat @ model.to_paper.T

@@ -19,7 +19,7 @@ def figure1(data: dict, stem) -> None:
     fig, (top, bottom) = titled_figure("fig01", nrows=2, figsize=(8.0, 8.0),
                                        height_ratios=(3, 2))
     convergence_axes(top, bottom, {N: (d["r"], d["theta"]) for N, d in _by_N(data)},
-                     r"$|\theta_N - \theta_{N_{ref}}|$", loglog=True)
+                     r"$|\theta_N - \theta_{N_{ref}}| / \theta_{N_{ref}}$", loglog=True)
     top.set_ylabel(r"diachronic transient energy bound $\theta$")
     bottom.set_xlabel("control weight $r$")
     save(fig, stem)
@@ -49,10 +49,17 @@ def figure_lqe_sweep(data: dict, stem) -> None:
     against s, several N (section 6.2 picks s = 2^-6 as "close to the lowest" theta_Est)."""
     fig, axes = plt.subplots(3, 1, figsize=(8.0, 10.5), sharex=True)
     title_and_note(fig, "fig_lqe_sweep")
-    for N, d in _by_N(data):
+    by_N = _by_N(data)
+    N_ref, ref = by_N[-1]
+    for N, d in by_N:
         for kind, style in zip(json.loads(d["attrs"]["kinds"]), ("-", "--"), strict=False):
             label = f"{kind}, $N$ = {N}"
-            axes[0].loglog(d["s"], d[f"{kind}/theta_est"], style, marker="o", ms=3, label=label)
+            theta = np.asarray(d[f"{kind}/theta_est"], float)
+            theta_ref = np.asarray(ref[f"{kind}/theta_est"], float)
+            if N != N_ref and theta.shape == theta_ref.shape:
+                rel = np.nanmax(np.abs(theta - theta_ref) / np.abs(theta_ref))
+                label += f" (largest rel. diff. from $N$ = {N_ref}: {rel:.1e})"
+            axes[0].loglog(d["s"], theta, style, marker="o", ms=3, label=label)
             axes[1].loglog(d["s"], d[f"{kind}/theta_error"], style, marker="o", ms=3,
                            label=label)
             axes[2].semilogx(d["s"], np.real(d[f"{kind}/slowest_pole"]), style, marker="o", ms=3,
@@ -64,5 +71,5 @@ def figure_lqe_sweep(data: dict, stem) -> None:
     for ax in axes:
         ax.axvline(2.0**-6, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7, ncol=2, loc="best")
+    axes[0].legend(fontsize=7, ncol=1, loc="best")
     save(fig, stem)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import os
 import re
 import sys
-import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -24,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..atomic import atomic_path  # noqa: E402
+from ..cfd.stability import GrowthCriterion  # noqa: E402
 from . import PAPER_FIGURES, REGISTRY  # noqa: E402
 
 _WORST = r"$\mathbf{X}_{worst}$"
@@ -67,14 +67,16 @@ CAPTIONS = {
                      r"for several $N$",
 }
 
-# What each curve is: the reading or definition it uses (issue 10 item 5).  Shared phrases:
-_CONVERGENCE = (r"Lower panel: $|E_N - E_{N_{ref}}|$ against the largest $N$ shown "
-                r"($N_{ref}$), so convergence in $N$ (or its absence) is visible; gaps are "
-                "agreement to round-off.")
-_TUNED_OUTER = (r"tuned-outer: the paper's 'tuned' estimator, process noise $W$ of eq. 16 "
-                r"read literally as the outer product $(1-y_{k_1}^2)(1-y_{k_2}^2)$ within "
-                r"the $\tilde{v}$ and $\tilde{\eta}$ blocks (plus $10^{-3}$ on the wall "
-                r"velocities); uniform: $W = I$ (Bewley & Liu).")
+# What each curve is: the reading or definition it uses, so that a figure can be read without
+# the code.  Shared phrases:
+_CONVERGENCE = (r"Lower panel: the relative difference $|E_N - E_{N_{ref}}| / E_{N_{ref}}$ "
+                r"from the largest $N$ shown ($N_{ref}$), each $N$'s largest in the legend; "
+                "gaps are agreement to round-off.")
+_TUNED_OUTER_ONLY = (r"tuned-outer: the paper's 'tuned' estimator, process noise $W$ of eq. 16 "
+                     r"read literally as the outer product $(1-y_{k_1}^2)(1-y_{k_2}^2)$ "
+                     r"within the $\tilde{v}$ and $\tilde{\eta}$ blocks (plus $10^{-3}$ on "
+                     "the wall velocities).")
+_TUNED_OUTER = _TUNED_OUTER_ONLY[:-1] + r"; uniform: $W = I$ (Bewley & Liu)."
 _ESTIMATE = (r"$E$: plant energy $\mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19); $E_{est}$: "
              r"energy of the estimate $\hat{\mathbf{X}}$ (eq. 28), from zero initial "
              r"estimates; its peak is the adopted $\theta_{Est}$ (the error energy "
@@ -86,6 +88,9 @@ _MODE_NUMBERS = (_MODE_ORDER + " The paper's real-valued "
                  "mode $2k-1$ and $2k$ are both our mode $k$ (which of the two carries a "
                  "pair is LAPACK's arbitrary choice of basis). The annotations give each "
                  "pair in both numberings.")
+_NO_SINGLE_NUMBERING = ("No single numbering reproduces both published labels: the doubled "
+                        "numbering matches the paper's open-loop pair (figure 6) and the "
+                        "complex one its LQR pairs (figure 7).")
 ACTIVE_FRACTION = 0.01  # figures 9-10 end where |signal| stays below this of its peak
 _ACTIVE = (f"shown to 1.5 times the last time its magnitude reaches {ACTIVE_FRACTION:.0%} of "
            "its peak (the LQR run is longer, for figure 11).")
@@ -97,10 +102,25 @@ _STATE_PROJECTED = (r"State-projected $\mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19
                     r"$\beta$ Fourier component, the state the LQR feedback uses; it misses "
                     "the energy in other spanwise wavenumbers (section 6.7).")
 _NL_ESTIMATE = (r"$E_{est}$: estimate of the linear estimator driven by the mesh's wall "
-                "shear; " + _TUNED_OUTER)
+                "shear; " + _TUNED_OUTER_ONLY)
+_CRITERION = GrowthCriterion()
+_WALLS = (r"Lower panel: the wall-velocity amplitude $\sqrt{|v_u|^2 + |v_l|^2}$, which the "
+          "instability criterion watches together with $E$: a run is called unstable from "
+          f"the start of the first window of {_CRITERION.window:g} time units over which $E$ "
+          f"or this amplitude grows by at least {_CRITERION.min_efolds:g} e-foldings at a "
+          f"near-constant rate of at least {_CRITERION.min_rate:g} (shaded, with the rate "
+          "measured over it). That is exponential growth, a lost stability, which transient "
+          r"(lift-up) growth, $E \sim t^2$ at most, cannot produce; the wall velocity can "
+          "grow so while $E$ is still level, the controller driving the walls ever harder "
+          "on what the estimator reports.")
 NOTES = {
     "fig01": r"$\theta$ from the eigensystem of eq. 26 for the LQR loop of each $r$. "
-             + _CONVERGENCE.replace("E_N - E_{N_{ref}}", r"\theta_N - \theta_{N_{ref}}"),
+             + _CONVERGENCE.replace("E_N - E_{N_{ref}}| / E_{N_{ref}}",
+                                    r"\theta_N - \theta_{N_{ref}}| / \theta_{N_{ref}}")
+             + " The paper finds convergence by $N$ = 30; here it is spectral and faster: at "
+               r"the paper's configuration $N$ = 10 is within $1.4 \times 10^{-4}$ of "
+               r"$N$ = 100 at every $r$, and $N \geq 20$ within $3 \times 10^{-8}$, the "
+               "accuracy of the Riccati solutions.",
     "fig02": r"$\epsilon(t) = \|\Phi(t)\|_2^2$ with the Frobenius bounds "
              r"$\|\Phi\|_F^2 / n \leq \epsilon \leq \|\Phi\|_F^2$ (section 6.3).",
     "fig03": r"$|\psi_i \cdot \psi_j|$ (eq. 36) of unit eigenvectors in $\tilde{\mathbf{X}}$ "
@@ -113,37 +133,54 @@ NOTES = {
     "fig06": r"$E_{pair,bound}$ of the ordered pair $(i, j)$ from $\mathbf{X}_{worst}$: the "
              "single term of the double sum of eq. 37 (section 5.1), log colour scale; the "
              "paper names (4, 5) as the only significant open-loop pair. " + _MODE_NUMBERS
-             + " Under the doubling the paper's (4, 5) is our (2, 3); read as complex numbers "
-               "it is our (4, 5).",
+             + " Under the doubling the paper's (4, 5) is our (2, 3), our largest pair; read "
+               "as complex numbers it would be our (4, 5), which is not significant. "
+             + _NO_SINGLE_NUMBERING,
     "fig07": r"$E_{pair,bound}$ of the ordered pair $(i, j)$ of the LQR loop from its "
              r"$\mathbf{X}_{worst}$ (single term of eq. 37), log colour scale; the paper "
              "names (1, 5) and (1, 4) as the largest. " + _MODE_NUMBERS
-             + " Under the doubling the paper's (1, 4) and (1, 5) are our (1, 2) and (1, 3); "
-               "read as complex numbers they are our (1, 4) and (1, 5). Its open-loop (4, 5) "
-               "is our (2, 3) under the doubling (figure 6).",
+             + " Read as complex numbers the paper's (1, 4) and (1, 5) are our (1, 4) and "
+               "(1, 5), our two largest pairs; under the doubling they would be our (1, 2) "
+               "and (1, 3), which are not. " + _NO_SINGLE_NUMBERING,
     "fig08": r"$E = \mathbf{X}^T\mathbf{Q}\mathbf{X}$ (eq. 19) by exact propagation. "
-             + _CONVERGENCE,
+             + _CONVERGENCE + " Convergence is spectral: at the paper's configuration "
+               r"$N$ = 10 is within $4 \times 10^{-5}$ of $N$ = 50 over the whole run, "
+               r"$N$ = 20 within $4 \times 10^{-7}$, and from $N$ = 30 on the differences "
+               r"are at the $10^{-8}$ level of the reference itself ($N$ = 50 differs from "
+               r"$N$ = 70 by $10^{-8}$).",
     "fig09": r"Control $U(1) = d\tilde{v}(y=1)/dt$ of $u = -K\mathbf{X}$ (eq. 8), complex "
              f"Fourier coefficient; {_ACTIVE}",
     "fig10": r"$\tilde{v}(y=1)$, the time integral of the control; " + _ACTIVE,
     "fig11": r"Time integral of $\tilde{v}(y=1)$; the LQR linear simulation runs longer "
-             "than the others so that the peak or plateau is reached. The marker "
-             r"is the largest $|\cdot|$ (the value the text table compares with the "
-             "paper's peak); the final value is given beside it.",
+             "than the others so that the peak or plateau is reached. Ring: the largest "
+             r"$|\cdot|$ (the value the text table compares with the paper's peak); cross: "
+             "the final value. On a plateau they meet, the cross inside the ring.",
     "fig12": r"$E$ of the LQR loop (eq. 19) by exact propagation. " + _CONVERGENCE,
     "fig13": _ESTIMATE + " " + _TUNED_OUTER,
     "fig14": r"$E_{est}$ (eq. 28) of the configured estimator, from zero initial "
-             "estimates. " + _CONVERGENCE.replace("E_N - E_{N_{ref}}",
-                                                  r"E_{est,N} - E_{est,N_{ref}}")
-             + " " + _TUNED_OUTER,
+             "estimates. " + _CONVERGENCE.replace(
+                 "E_N - E_{N_{ref}}| / E_{N_{ref}}",
+                 r"E_{est,N} - E_{est,N_{ref}}| / \max E_{est,N_{ref}}").replace(
+                 "relative difference", "difference relative to the peak")
+             + r" The curves are flat in $N$, not converging towards $N_{ref}$: checked "
+               r"against $N$ = 130 at the paper's configuration, the peak at $N$ = 50 "
+               r"differs by $4 \times 10^{-5}$ and at $N$ = 100 by $8 \times 10^{-6}$. "
+               "The differences decay slowly (algebraically), most likely because W lives "
+               "on the N + 1 collocation points, so the estimator itself changes with N; "
+               "the lower panel shows the reference's own error as much as each N's. "
+             + _TUNED_OUTER_ONLY,
     "fig15": _ESTIMATE + r" LQG: $u = -K\hat{\mathbf{X}}$ (eq. 17).",
     "fig16": _NONLINEAR + " " + _NL_ESTIMATE,
     "fig17": _NONLINEAR + " " + _STATE_PROJECTED,
-    "fig18": _NONLINEAR + " " + _NL_ESTIMATE,
-    "fig19": _NONLINEAR + " " + _NL_ESTIMATE,
+    "fig18": _NONLINEAR + " " + _NL_ESTIMATE + " " + _WALLS,
+    "fig19": _NONLINEAR + " " + _NL_ESTIMATE + " " + _WALLS,
     "fig_lqe_sweep": r"$\max_t E_{est}$: the adopted $\theta_{Est}$ (estimated energy); "
                      r"$\max_t E_{error}$: the error energy of section 5.1. The dotted "
-                     r"line is the paper's $s = 2^{-6}$. " + _TUNED_OUTER,
+                     r"line is the paper's $s = 2^{-6}$. The legend gives each $N$'s largest "
+                     r"relative difference in $\theta_{Est}$ from the largest $N$ over the "
+                     r"sweep: $\theta_{Est}$ is flat in $N$ (at $s = 2^{-6}$, $N$ = 50 is "
+                     r"within $4 \times 10^{-5}$ of $N$ = 130), so the choice of $s$ does not "
+                     "depend on it. " + _TUNED_OUTER,
 }
 
 if not set(CAPTIONS) == set(NOTES) == set(PAPER_FIGURES):
@@ -172,10 +209,36 @@ def caption(name: str, **fields) -> str:
     return text if name == "fig_lqe_sweep" else f"Figure {int(name[3:])}. {text}"
 
 
+_COMMAND = re.compile(r"\\(mathbf|mathrm|tilde|hat|bar|left|right|mathcal)\b|\\[,;!]")
+
+
+def visible_length(word: str) -> int:
+    """About how many characters ``word`` draws: mathtext source ($\\mathbf{X}^T$) is much
+    longer than what it renders, so its commands, braces and script marks do not count."""
+    def math_length(m: re.Match) -> str:
+        body = _COMMAND.sub("", m.group(0)[1:-1])
+        body = re.sub(r"\\[a-zA-Z]+", "x", body)  # a symbol (\\theta) draws one glyph
+        return re.sub(r"[{}^_]", "", body)
+
+    return len(_MATH.sub(math_length, word))
+
+
 def wrap(text: str, width: int) -> str:
-    """``textwrap`` that never breaks inside $...$ (a broken mathtext string fails)."""
+    """Greedy line filling by drawn width that never breaks inside $...$ (a broken mathtext
+    string fails): lines end where the rendered text fills ``width`` characters, not where
+    the source does, so a line with formulae is not cut short mid-phrase."""
     protected = _MATH.sub(lambda m: m.group(0).replace(" ", "\0"), text)
-    lines = textwrap.wrap(protected, width, break_long_words=False, break_on_hyphens=False)
+    lines: list[str] = []
+    current, length = [], 0
+    for word in protected.split():
+        size = visible_length(word.replace("\0", " "))
+        if current and length + 1 + size > width:
+            lines.append(" ".join(current))
+            current, length = [], 0
+        length += size + (1 if current else 0)
+        current.append(word)
+    if current:
+        lines.append(" ".join(current))
     return "\n".join(lines).replace("\0", " ")
 
 
@@ -194,18 +257,23 @@ def title_and_note(fig, name: str, **fields) -> None:
     # mathtext source is longer than what it draws, hence a little more for the notes)
     width_points = fig.get_figwidth() * 72
     fig.suptitle(wrap(caption(name, **fields), int(width_points / (10 * 0.58))), fontsize=10)
-    note = wrap(NOTES[name], int(width_points / (NOTE_FONTSIZE * 0.5)))
+    note = wrap(NOTES[name], int(width_points / (NOTE_FONTSIZE * 0.55)))
     fig.text(0.01, 0.005, note, fontsize=NOTE_FONTSIZE, va="bottom", ha="left",
              color="0.25")
     fig._note_lines = note.count("\n") + 1  # read by save() to keep the axes clear of it
 
 
-def save(fig, stem: str | os.PathLike) -> None:
-    """Write ``stem``.png and ``stem``.pdf (atomically) and close the figure."""
-    stem = Path(stem)
+def layout(fig) -> None:
+    """Tight layout above the notes (legends below their axes included)."""
     lines = getattr(fig, "_note_lines", 0)
     bottom = (lines * NOTE_FONTSIZE * 1.45 + 6) / (fig.get_figheight() * 72) if lines else 0
     fig.tight_layout(rect=(0, bottom, 1, 1))
+
+
+def save(fig, stem: str | os.PathLike) -> None:
+    """Write ``stem``.png and ``stem``.pdf (atomically) and close the figure."""
+    stem = Path(stem)
+    layout(fig)
     try:
         for ext in ("png", "pdf"):
             with atomic_path(stem.with_suffix(f".{ext}")) as tmp:
@@ -224,8 +292,11 @@ def fit_log_ylim(ax, curves: Sequence[NDArray], margin: float = 1.6) -> None:
 
 
 def convergence_axes(top, bottom, curves: dict[int, tuple[NDArray, NDArray]],
-                     difference_label: str, loglog: bool = False) -> None:
-    """Curves y_N(x) for several N (upper axes) and |y_N - y_ref| (lower, log axis).
+                     difference_label: str, loglog: bool = False,
+                     relative_to_peak: bool = False) -> None:
+    """Curves y_N(x) for several N (upper axes) and the relative difference
+    |y_N - y_ref| / |y_ref| (lower, log axis), each N's largest in its legend entry; with
+    ``relative_to_peak`` relative to max |y_ref| instead (for a curve that starts at zero).
 
     ``curves`` maps N to (x, y); the reference is the largest N, and the others are
     interpolated onto its x where they overlap (linearly in log x for ``loglog``).
@@ -245,11 +316,15 @@ def convergence_axes(top, bottom, curves: dict[int, tuple[NDArray, NDArray]],
         inside = (x_ref >= x.min()) & (x_ref <= x.max())
         coord = np.log if loglog else np.asarray
         y_on_ref = np.interp(coord(x_ref[inside]), coord(x), y)
-        diff = np.abs(y_on_ref - y_ref[inside])
+        scale = np.abs(y_ref).max() if relative_to_peak else np.abs(y_ref[inside])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            diff = np.abs(y_on_ref - y_ref[inside]) / scale
         # agreement to round-off (e.g. both start from E(0) = 1) has no place on a log axis
-        diff[diff <= ROUND_OFF * np.abs(y_ref[inside])] = np.nan
+        diff[~(diff > ROUND_OFF)] = np.nan
         differences.append(diff)
-        bottom.plot(x_ref[inside], diff, label=f"$N$ = {N} vs {ref}", **style)
+        largest = f"{np.nanmax(diff):.1e}" if np.isfinite(diff).any() else "round-off"
+        bottom.plot(x_ref[inside], diff, label=f"$N$ = {N} vs {ref}: largest {largest}",
+                    **style)
     bottom.set_yscale("log")
     if loglog:
         bottom.set_xscale("log")

@@ -9,15 +9,19 @@ from .common import ACTIVE_FRACTION, convergence_axes, fit_log_ylim, save, title
 
 _E = "transient energy $E$"
 _E_EST = "estimated transient energy $E_{est}$"
-_MARKERS = ({"marker": "o", "ms": 6}, {"marker": "s", "ms": 5, "mfc": "none"})
+# the first marker is an open ring around the second (a cross), so both show where they meet
+_MARKERS = ({"marker": "o", "ms": 11, "mfc": "none", "mew": 1.6, "color": "C3", "zorder": 4},
+            {"marker": "x", "ms": 7, "mew": 1.6, "color": "k", "zorder": 5})
 
 
 def _energy_vs_N(name: str, data: dict, stem, key: str = "E") -> None:
     """Energy histories for several N, and their differences from the largest N."""
     fig, (top, bottom) = titled_figure(name, nrows=2, figsize=(8.0, 8.0), height_ratios=(3, 2))
     curves = {N: (d["t"], d[key]) for N, d in _by_N(data)}
-    convergence_axes(top, bottom, curves, r"$|E_{est,N} - E_{est,N_{ref}}|$" if key == "E_est"
-                     else r"$|E_N - E_{N_{ref}}|$")
+    # estimates start from zero: their differences are relative to the reference's peak
+    convergence_axes(top, bottom, curves,
+                     r"$|E_{est,N} - E_{est,N_{ref}}| / \max E_{est,N_{ref}}$" if key == "E_est"
+                     else r"$|E_N - E_{N_{ref}}| / E_{N_{ref}}$", relative_to_peak=key == "E_est")
     # estimates start from zero: fit the axis to where they have risen to their E(0) scale
     fit_log_ylim(top, [y[t > 0] for t, y in curves.values()] if key == "E" else
                  [y[y >= 1e-3 * y.max()] for _, y in curves.values()])
@@ -49,7 +53,8 @@ def active_until(t: np.ndarray, values: np.ndarray, fraction: float = ACTIVE_FRA
 
 
 def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem,
-                    marks: dict | None = None, clip: bool = False) -> None:
+                    marks: dict | None = None, clip: bool = False,
+                    legend_below: bool = False) -> None:
     fig, (ax,) = titled_figure(name, N=int(d["attrs"]["N"]))
     t = d["t"]
     if clip:
@@ -59,12 +64,15 @@ def _complex_signal(name: str, d: dict, values: np.ndarray, ylabel: str, stem,
     ax.plot(t, values.imag, label="imaginary part")
     ax.plot(t, np.abs(values), "k--", lw=1, label="magnitude")
     for (label, (time, value)), style in zip((marks or {}).items(), _MARKERS, strict=False):
-        ax.plot([time], [value], "k", ls="none", label=label, **style)
+        ax.plot([time], [value], ls="none", label=label, **style)
     ax.set_xlabel("$t$")
     ax.set_ylabel(ylabel)
     ax.set_xlim(t[0], t[-1] * 1.02)  # a marker at the end stays inside
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    if legend_below:  # off the data: the curve fills the axes up to its plateau
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    else:
+        ax.legend(loc="best", fontsize=8)
     save(fig, stem)
 
 
@@ -95,7 +103,7 @@ def figure11(data: dict, stem) -> None:
             (float(d["t"][-1]), final),
     }
     _complex_signal("fig11", d, d["transpired"][:, 0], "fluid depth transpired / $h$", stem,
-                    marks)
+                    marks, legend_below=True)
 
 
 def _plant_and_estimates(ax, t, E, estimates: dict) -> None:
