@@ -21,7 +21,7 @@ help:
 	@echo "make test           install .venv (if needed) and run the test suite"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
-	@echo "make readme         make paper, then copy its tables into README.md"
+	@echo "make readme         make paper, then copy its tables into docs/results.md"
 	@echo "make lint           ruff, snakefmt --check, snakemake --lint (exceptions: workflow/README.md)"
 	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
 	@echo "make studies-quick  the same at small N on coarse grids (config/quick.yaml)"
@@ -59,10 +59,10 @@ studies: $(STAMP)
 studies-quick: $(STAMP)
 	$(BIN)/snakemake studies --cores $(CORES) --configfile config/quick.yaml
 
-# The only step that writes a tracked file: README.md's tables, from the paper config's
-# summary (the DAG declares results/tables/summary.md and never touches README.md).
+# The only step that writes a tracked file: docs/results.md's tables, from the paper config's
+# summary (the DAG declares results/tables/summary.md and never touches docs/).
 readme: paper
-	$(BIN)/python -m poiseuille_control.readme --readme README.md --summary results/tables/summary.md
+	$(BIN)/python -m poiseuille_control.readme --page docs/results.md --summary results/tables/summary.md
 
 # The lint test checks that `snakemake --lint` reports only the exceptions documented in
 # workflow/README.md, and that snakefmt leaves the workflow files unchanged.

@@ -1,4 +1,5 @@
-"""`make readme`: the summary goes between the README markers and nothing else changes."""
+"""`make readme`: the summary goes between the markers of docs/results.md and nothing else
+changes."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from poiseuille_control.readme import END, START, fill_readme, filled
+from poiseuille_control.readme import END, PAGE, START, fill_readme, filled
 
 REPO = Path(__file__).resolve().parents[1]
 README = f"# Title\n\nintro\n{START} (do not edit) -->\n| old | table |\n{END}\n\n## After\ntail\n"
@@ -21,9 +22,14 @@ def test_fills_between_the_markers_and_keeps_the_rest_byte_for_byte():
     assert filled(new, "| new |\n|---|\n") == new  # idempotent
 
 
-def test_the_repository_readme_has_the_markers():
-    text = (REPO / "README.md").read_text()
-    assert filled(text, "x\n").count("x\n") >= 1
+def test_the_results_page_has_the_markers():
+    """The generated tables land in docs/results.md, between its one pair of markers."""
+    text = (REPO / PAGE).read_text()
+    sentinel = "| sentinel table |\n"
+    new = filled(text, sentinel)
+    assert new.count(sentinel) == 1
+    before, after = text.split(START, 1)[0], text.split(END, 1)[1]
+    assert new.startswith(before) and new.endswith(after)
 
 
 @pytest.mark.parametrize(
@@ -59,7 +65,8 @@ def test_command_line_errors_are_one_line_exit_2(tmp_path, files, needle):
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     result = subprocess.run(
-        [sys.executable, "-m", "poiseuille_control.readme", "--summary", "summary.md"],
+        [sys.executable, "-m", "poiseuille_control.readme", "--page", "README.md",
+         "--summary", "summary.md"],
         cwd=tmp_path, capture_output=True, text=True,
     )
     assert result.returncode == 2

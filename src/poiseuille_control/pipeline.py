@@ -297,8 +297,8 @@ def cfd_convergence_stage(csv_path: str, md_path: str, window: float, **runs: st
 
 
 def summary_stage(summary: str, **tables: str) -> None:
-    """Concatenate the Markdown tables into ``summary``; ``make readme`` copies it into the
-    README (poiseuille_control.readme), so the workflow never writes a tracked file."""
+    """Concatenate the Markdown tables into ``summary``; ``make readme`` copies it into
+    docs/results.md (poiseuille_control.readme), so the workflow never writes a tracked file."""
     write_text(summary, "\n".join(Path(path).read_text() for path in tables.values()))
 
 

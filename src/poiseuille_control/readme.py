@@ -1,10 +1,12 @@
-"""Fill the README's tables from the workflow's summary: the explicit ``make readme`` step.
+"""Fill the results page's tables from the workflow's summary: the explicit ``make readme``.
 
-    python -m poiseuille_control.readme [--readme README.md] [--summary results/tables/summary.md]
+    python -m poiseuille_control.readme [--page docs/results.md]
+                                        [--summary results/tables/summary.md]
 
-The workflow never writes a tracked file (issue 10 item 2, issue 9 item 6): its ``summary``
-rule declares ``results/tables/summary.md`` as output, and only this command copies that file
-between the README's markers. Everything outside the markers is kept byte for byte.
+The workflow never writes a tracked file, so that a run leaves the checkout clean and its
+artefacts never record a revision made dirty by the run itself: its ``summary`` rule declares
+``results/tables/summary.md`` as output, and only this command copies that file between the
+markers of ``docs/results.md``.  Everything outside the markers is kept byte for byte.
 Errors give one line on stderr and exit status 2, like the main CLI.
 """
 
@@ -17,6 +19,7 @@ from pathlib import Path
 
 from .atomic import write_text
 
+PAGE = "docs/results.md"
 START = "<!-- tables:start"  # the marker line may go on with a comment; it is kept as it is
 END = "<!-- tables:end -->"
 
@@ -36,7 +39,8 @@ def filled(readme: str, summary: str) -> str:
 
 
 def fill_readme(readme: str | Path, summary: str | Path) -> bool:
-    """Rewrite ``readme`` with the tables of ``summary``; True if anything changed."""
+    """Rewrite the page ``readme`` (docs/results.md) with the tables of ``summary``; True if
+    anything changed."""
     readme, summary = Path(readme), Path(summary)
     if not summary.is_file():
         raise FileNotFoundError(f"{summary} does not exist: run `make paper` first")
@@ -53,7 +57,8 @@ def fill_readme(readme: str | Path, summary: str | Path) -> bool:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m poiseuille_control.readme",
                                      description=__doc__.splitlines()[0])
-    parser.add_argument("--readme", default="README.md")
+    parser.add_argument("--page", "--readme", dest="readme", default=PAGE,
+                        help=f"the Markdown page with the table markers (default {PAGE})")
     parser.add_argument("--summary", default="results/tables/summary.md")
     args = parser.parse_args(argv)
     try:

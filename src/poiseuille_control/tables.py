@@ -72,11 +72,11 @@ def half_unit(value: float) -> float:
 
 _MATCHED = ("chosen by matching the published numbers; the literal readings are in "
             "table2_readings")
-# What each reproduced value rests on (issue 10): the convention or reading, keyed by the
+# What each reproduced value rests on: the convention or reading, keyed by the
 # quantity or a prefix of it.  '(matched)' marks a reading picked because it fits best.
 READINGS: dict[str, str] = {
     "eigensystem": "eq. 26 + golden-section search on the energy-consistent Galerkin model "
-                   "(issue 8)",
+                   "(docs/model.md)",
     "linear_simulation": "exact propagation, the sample nearest the peak (linsim.dt)",
     "ol_theta": "exact propagation from the open-loop X_worst",
     "lqr_theta": "exact propagation from the LQR X_worst",

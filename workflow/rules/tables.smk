@@ -50,7 +50,7 @@ rule table2:
         "../scripts/stage.py"
 
 
-# All Markdown tables in one file; `make readme` copies it into README.md (the DAG itself
+# All Markdown tables in one file; `make readme` copies it into docs/results.md (the DAG itself
 # writes no tracked file).
 rule summary:
     input:
