@@ -32,7 +32,7 @@ synthesis.solve_care of the package are used, on plain matrices):
   Gauss-Legendre with N + 4 nodes (all integrals exact).
 
 Usage: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python research/weak_noslip_prototype.py
-(about a minute).  Prints Markdown tables (kept in docs/weak_noslip.md).
+(about a minute).  Prints Markdown tables (kept in docs/model.md).
 """
 
 from __future__ import annotations

@@ -158,7 +158,7 @@ def test_lqe_gain_does_not_depend_on_the_design_basis():
 
 def test_weak_model_receives_the_no_slip_models_noise_fields():
     """W lives on the no-slip X_cp: the weak model's noise directions are the very fields of
-    the strong model's T_cp^-1, so the two estimators are one design (docs/weak_noslip.md)."""
+    the strong model's T_cp^-1, so the two estimators are one design (docs/model.md)."""
     weak, strong = paper_model(24), paper_model(24, discretisation="galerkin")
     assert strong.noise_points["v"].tolist() == strong.collocation_points["v"].tolist()
     y = np.linspace(-1.0, 1.0, 31)

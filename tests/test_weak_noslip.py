@@ -4,7 +4,7 @@ The strong no-slip models carry Dv(+-1) = 0 and eta(+-1) = 0 in every state, so 
 to a transpiration rate (an irrotational flow that slips at the wall) is resolved only
 algebraically and theta_LQR converges like N^-2 at alpha != 0.  With symmetric Nitsche terms
 the trial space contains that flow: B is exact, the Reynolds-Orr bound still holds, and
-theta_LQR converges spectrally (docs/weak_noslip.md).
+theta_LQR converges spectrally (docs/model.md).
 """
 
 import numpy as np

@@ -82,7 +82,7 @@ def galerkin_forms(params: FlowParameters, G_v: NDArray, G_eta: NDArray, weak: b
     Reynolds-Orr inequality, max|U'|/2 = 1 for U = 1 - y^2).  Gauss-Legendre with N + 3 nodes
     integrates every product (degree <= 2N + 2) exactly.
 
-    ``weak`` (issue 8, docs/weak_noslip.md): the trial and test functions keep only
+    ``weak`` (docs/model.md): the trial and test functions keep only
     v(+-1) = v_u, v_l; Dv(+-1) = 0 and eta(+-1) = 0 are imposed weakly by symmetric Nitsche
     terms, with [f] = f(1) - f(-1) and L = D^2 - k^2,
 

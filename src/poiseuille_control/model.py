@@ -37,7 +37,7 @@ Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time gr
   of eta), so every state satisfies no-slip rigorously.  The open-loop bounds converge
   spectrally, but no no-slip state holds the slip flow above: its best approximation carries
   an excess energy ~N^-2, and theta_LQR at alpha != 0 converges only like N^-2
-  (docs/weak_noslip.md).
+  (docs/model.md).
 - ``"collocation"`` puts OS at the N - 3 interior Gauss-Lobatto points of degree N - 2 (free of
   spurious complex modes at alpha = 0) and ``"paper-points"`` at cos(pi k/N), k = 2..N-2 (the
   paper's wording); both put Squire at the N - 1 interior points cos(pi k/N), with the
