@@ -1,4 +1,4 @@
-"""Benchmarks of the linear stages at N = 100 (issue 2 and 3 targets: < 3 s each).
+"""Benchmarks of the linear stages at N = 100 (targets: < 3 s each).
 
     python benchmarks/bench_linear.py [--N 100] [--repeat 3]
 
@@ -47,7 +47,8 @@ def main() -> None:
           f" ({reg.riccati.solver})")
     print(f"  closed-loop bound    {t_cl:7.3f} s   theta = {cl.theta:.4f} at {cl.t_max:.3f}")
     print(f"  LQE synthesis        {t_lqe:7.3f} s   residual = {est.riccati.residual:.2e}")
-    # issue 8: a 2-D wave, where epsilon(t) oscillates (targets: bound <= 0.5 s, LQR <= 3 s)
+    # a 2-D wave, where epsilon(t) oscillates and the strong models were slow
+    # (targets: bound <= 0.5 s, LQR <= 3 s)
     wave = build_model(FlowParameters(1.0, 0.0, 1000.0, args.N))
     with threadpool_limits(1):
         t_ol, ol = best_of(args.repeat, lambda: open_loop_bound(wave))

@@ -1,4 +1,4 @@
-"""Benchmark of the growth (open-loop) and control (LQR) maps through the workflow (issue 12).
+"""Benchmark of the growth (open-loop) and control (LQR) maps through the workflow.
 
     python benchmarks/bench_studies.py [--grid 32] [--cores 2] [--maps ol lqr] [--json FILE]
                                        [--in-place]
@@ -11,7 +11,7 @@ them; config/config.yaml's grid), and reports for each map: the wall time of the
 Snakemake process tree: the core-seconds actually used, which a busy machine does not
 inflate) with the points per core-second, and the busy time of the chunk jobs (the sum of
 their Snakemake benchmark wall times; each runs on one core) with the load average.
-Issue 12's targets for the 32 x 32 maps on the 2-core machine: open loop <= 5 minutes
+The targets for the 32 x 32 maps on the 2-core machine: open loop <= 5 minutes
 wall, LQR <= 15 minutes.
 """
 

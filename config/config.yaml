@@ -4,7 +4,7 @@ case:
   beta: 2.044
   reynolds: 5000.0
 outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
-discretisation: weak         # model (issue 8): weak (Galerkin, v(+-1) in the states, Dv = eta = 0
+discretisation: weak         # model (docs/model.md): weak (Galerkin, v(+-1) in the states, Dv = eta = 0
                              # by Nitsche terms: converges spectrally with control) | galerkin (every
                              # BC in the states: LQR converges like N^-2) | collocation | paper-points
 shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)
@@ -45,7 +45,7 @@ modes:
 
 cfd:                         # non-linear finite-volume runs (section 6.7, Table 3)
   # The production grid and dt are the finest members of the convergence studies below,
-  # chosen from them (issue 11): every Table 3 peak within 0.5 % of its extrapolated value.
+  # chosen from them: every Table 3 peak within 0.5 % of its extrapolated value.
   grid: {ny: 192, nz: 96, stretching: 2.0}
   dt: 1.0                    # second order in time; the dt error is < 0.1 % of every peak
   t_end: 1000.0              # the paper's figures; LQG 10^4 E_0 is flagged unstable by its onset
@@ -57,7 +57,7 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
     ol: [1, 5625, 10000]
     lqr: [1, 10000]
     lqg: [1, 5625, 10000]
-  convergence:               # issue 11: every Table 3 run to table_window on two more grids of
+  convergence:               # Table 3's uncertainty: every run to table_window on two more grids of
                              # cfd.grid's family (at cfd.dt) and at two more time steps (on
                              # cfd.grid); the production run is the third member of both
     grids:                   # h = 1/sqrt(ny nz) grows by 1.5 and 2: 192 x 96 -> 128 x 64, 96 x 48
@@ -69,7 +69,7 @@ cfd:                         # non-linear finite-volume runs (section 6.7, Table
 studies:                     # beyond the paper: `make studies` (not part of `make paper`)
   tolerance: 1.0e-4          # N = smallest candidate whose theta agrees with the next one's
                              # (maps and robustness may set their own `tolerance`, the scaling
-                             # an `lqr_tolerance`); with the weak model (issue 8) theta_LQR
+                             # an `lqr_tolerance`); with the weak model (docs/model.md) theta_LQR
                              # converges as fast as theta_OL, so 1e-4 holds for both
   N_candidates: [24, 32, 40, 48, 64, 80, 100, 128]
   maps:                      # growth map (theta_OL) and control map (theta_LQR), one grid

@@ -4,7 +4,7 @@ case:
   beta: 2.044
   reynolds: 5000.0
 outputs: both                # wall shear measured: streamwise (du/dy), spanwise (dw/dy) or both
-discretisation: weak         # model (issue 8): weak (Galerkin, v(+-1) in the states, Dv = eta = 0
+discretisation: weak         # model (docs/model.md): weak (Galerkin, v(+-1) in the states, Dv = eta = 0
                              # by Nitsche terms: converges spectrally with control) | galerkin (every
                              # BC in the states: LQR converges like N^-2) | collocation | paper-points
 shear_stress: true           # measure the stresses (1/R) d/dy, not the rates (docs/lqe_readings.md)

@@ -1,4 +1,4 @@
-"""Weak (Nitsche) tangential no-slip for the transpiration-controlled OS-Squire model (issue 8).
+"""Weak (Nitsche) tangential no-slip for the transpiration-controlled OS-Squire model.
 
 Question: the project's Galerkin model builds v = Dv = 0 (and eta = 0) into the trial space, so
 the instantaneous response to a transpiration rate, an irrotational potential flow that slips

@@ -1,4 +1,4 @@
-"""An independent, textbook Orr-Sommerfeld-Squire discretisation for the tests (issue 8).
+"""An independent, textbook Orr-Sommerfeld-Squire discretisation for the tests.
 
 Written separately from ``poiseuille_control``: Chebyshev collocation on the Gauss-Lobatto
 grid with clamped walls and no transpiration states (Weideman & Reddy 2000: cheb4c for the

@@ -61,7 +61,7 @@ def test_model_round_trip_keeps_the_output_definition(tmp_path):
     np.testing.assert_array_equal(loaded.C, m.C)
 
 
-# Issue 9 item 2: a damaged artefact was trusted, then failed deep in h5py naming no file.
+# Regression: a damaged artefact was trusted, then failed deep in h5py naming no file.
 
 def _artefact(tmp_path):
     path = tmp_path / "results" / "N16.h5"

@@ -14,7 +14,7 @@ def _disk_full(*args, **kwargs):
 
 
 def test_failed_figure_write_leaves_no_temporary_file(tmp_path, monkeypatch):
-    """Issue 9 item 7: a failed PDF write left results/figures/.fig17.pdf.tmp behind."""
+    """Regression: a failed PDF write left results/figures/.fig17.pdf.tmp behind."""
     real_savefig = matplotlib.figure.Figure.savefig
 
     def savefig(fig, fname, *args, **kwargs):

@@ -114,7 +114,7 @@ def test_open_loop_bound_of_the_paper(published):
     """Table 1, eigensystem: theta_OL = 4896.94 at t = 379.16 (N = 100).
 
     The converged value of this model is 4896.948 at t = 379.075; the peak is flat in t, so
-    t_max is checked to 0.2 (issue 2) and theta to 0.02.
+    t_max is checked to 0.2 and theta to 0.02.
     """
     ref = published["table1"]["eigensystem"]
     b = open_loop_bound(paper_model(100))

@@ -1,4 +1,4 @@
-"""python -m poiseuille_control: JSON output and one-line errors (issue 2, section 5)."""
+"""python -m poiseuille_control: JSON output and one-line errors (section 5)."""
 
 import json
 import subprocess
@@ -38,7 +38,7 @@ def test_eigs_json_least_stable_first(capsys):
 
 
 def test_n_study_covers_the_slow_lqr_convergence_at_alpha_nonzero(capsys):
-    """Issue 8: with every BC in the states (galerkin) theta_LQR at alpha != 0 converges only
+    """With every BC in the states (galerkin) theta_LQR at alpha != 0 converges only
     algebraically in N.  --N-study makes N the finest of N, 2N/3, N/2 and gives its
     uncertainty, which must cover the change to a finer N."""
     flow = ["--alpha", "1", "--beta", "0", "--reynolds", "1000", "--system", "lqr",
@@ -88,7 +88,7 @@ BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--r", "0", "--system", "lqr"], "r must be > 0"),
     (["--system", "lqg"], "invalid choice: 'lqg'"),
     (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
-    # issue 9 item 4: errors of the computation, not of the parser
+    # errors of the computation, not of the parser, are one line too
     (["--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "30"],
      "not asymptotically stable"),  # UnstableSystemError (Orszag's unstable mode)
     # RiccatiAccuracyError: either no solver met the residual check or every solver failed

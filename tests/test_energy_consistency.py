@@ -1,4 +1,4 @@
-"""Issue 8: the model's energy behaviour is physical at every wavenumber and every N.
+"""The model's energy behaviour is physical at every wavenumber and every N.
 
 Reynolds-Orr: dE/dt <= max|U'| E = 2E for U = 1 - y^2, so the numerical abscissa of the
 open-loop operator in the energy norm, max eig((A~ + A~^H)/2) with A~ = Q^1/2 A Q^-1/2, is at
@@ -67,9 +67,9 @@ def test_open_loop_bound_converges_in_N(case):
 
 @pytest.mark.parametrize("case", CASES)
 def test_lqr_bound_converges_in_N(case):
-    """Issue 8's criterion for the default model: theta_LQR and t_max to 1e-6 between
-    N = 60, 100 and 150 on the whole test set (measured <= 2.5e-8).  The strong no-slip
-    models miss it at alpha != 0 (2e-4 at (1, 0, 1000), below)."""
+    """The convergence criterion for the default model (docs/model.md): theta_LQR and t_max
+    to 1e-6 between N = 60, 100 and 150 on the whole test set (measured <= 2.5e-8).  The
+    strong no-slip models miss it at alpha != 0 (2e-4 at (1, 0, 1000), below)."""
     bounds = []
     for N in (60, 100, 150):
         model = build_model(FlowParameters(*case, N))
@@ -80,7 +80,7 @@ def test_lqr_bound_converges_in_N(case):
 
 def test_lqr_bound_for_a_two_dimensional_wave_converges_algebraically():
     """With every BC in the states (galerkin), at alpha != 0 the closed-loop bound converges
-    only like N^-2 (README, issue 8): the impulsive response to a wall-velocity rate is
+    only like N^-2 (docs/model.md): the impulsive response to a wall-velocity rate is
     irrotational and slips at the wall, which no-slip (clamped) trial functions resolve only
     algebraically."""
     Ns = (40, 60, 90)
@@ -97,8 +97,8 @@ def test_input_response_energy_tends_to_the_potential_flow_from_above(alpha, bet
     """The response to a unit rate of the upper wall velocity, B e_u, is in the continuum the
     potential flow v = sinh(k(y + 1)) / sinh(2k), of energy coth(2k) / (8k), the least of all
     divergence-free fields with that wall-normal velocity.  The clamped trial space cannot slip,
-    so its energy lies above that and converges to it like N^-2 (issue 8: the cause of the
-    slow theta_LQR convergence).  R does not enter."""
+    so its energy lies above that and converges to it like N^-2 (the cause of the slow
+    theta_LQR convergence of the strong models).  R does not enter."""
     k = np.hypot(alpha, beta)
     exact = 1.0 / (np.tanh(2 * k) * 8 * k)
     Ns = (40, 60, 90)

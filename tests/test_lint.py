@@ -1,5 +1,5 @@
-"""`snakemake --lint` reports exactly the exceptions documented in workflow/README.md (issue 9
-item 9): a new lint fails here, and so does a documented exception that no longer occurs.
+"""`snakemake --lint` reports exactly the exceptions documented in workflow/README.md: a
+new lint fails here, and so does a documented exception that no longer occurs.
 The workflow files are snakefmt-formatted."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Every figure draws from synthetic artefacts, and the defects of issue 10 item 5 stay gone:
+"""Every figure draws from synthetic artefacts, and the defects a review found stay gone:
 mathtext labels, convergence shown as differences on a log axis, axis limits that fit the
 data, legends off the curves, readable mode-pair charts, one time range for linear and
 non-linear curves, and report captions generated from the one source in plots.common."""

@@ -1,4 +1,5 @@
-"""Table 2 under every reading (issue 10): structure, defaults and the physics of E_error."""
+"""Table 2 under every reading (docs/lqe_readings.md): structure, defaults and the physics
+of E_error."""
 
 import numpy as np
 

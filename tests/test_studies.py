@@ -1,4 +1,4 @@
-"""Studies over (alpha, beta, R): maps, resolution, optimum, scaling (issue 12).
+"""Studies over (alpha, beta, R): maps, resolution, optimum, scaling (docs/studies.md).
 
 Small grids and N only; the full studies run in the workflow (``make studies``).
 """

@@ -1,4 +1,4 @@
-"""The studies through Snakemake on config/quick.yaml (issue 12): chunks, merge, reruns.
+"""The studies through Snakemake on config/quick.yaml (docs/studies.md): chunks, merge, reruns.
 
 Runs on a temporary copy of the workflow (see test_workflow.copy_workflow).
 """

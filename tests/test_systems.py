@@ -1,4 +1,4 @@
-"""python-control objects (issue 9): the same system, and the same LQR gain as control.lqr."""
+"""python-control objects: the same system, and the same LQR gain as control.lqr."""
 
 import control
 import numpy as np

@@ -1,4 +1,4 @@
-"""Issue 8: ``discretisation="weak"``, the tangential no-slip conditions imposed weakly.
+"""``discretisation="weak"``, the tangential no-slip conditions imposed weakly.
 
 The strong no-slip models carry Dv(+-1) = 0 and eta(+-1) = 0 in every state, so the response
 to a transpiration rate (an irrotational flow that slips at the wall) is resolved only

@@ -1,9 +1,9 @@
-"""The Snakemake workflow end to end on config/quick.yaml, and what a change reruns (issue 5).
+"""The Snakemake workflow end to end on config/quick.yaml, and what a change reruns.
 
 Runs on a temporary copy of the tracked files (``git ls-files``) in a folder with nothing
 beside it, so the checkout's results/ is never touched and nothing outside the checkout is
-read (issue 10). The copy is its own git repository, so a test can check that the workflow
-leaves every tracked file as it was (issue 9 item 6).
+read (a clone must run on its own). The copy is its own git repository, so a test can check
+that the workflow leaves every tracked file as it was.
 """
 
 from __future__ import annotations
@@ -102,7 +102,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
 
 
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
-    """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
+    """After the whole DAG the checkout is clean, so an
     artefact's git_revision never gets '+dirty' from the workflow's own writes."""
     changed = git(finished, "status", "--porcelain", "--untracked-files=all",
                   "--", ".", ":!config/changed.yaml")  # written by the rerun tests below
@@ -139,7 +139,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
 
 
 def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, published):
-    """Issue 11 items 2 and 5: uncertainties from the studies in the workflow."""
+    """Table 3's uncertainties from the convergence studies in the workflow."""
     with open(finished / "results/tables/table3.csv") as f:
         rows = {row["quantity"]: row for row in csv.DictReader(f)}
     window = yaml.safe_load((finished / "config/quick.yaml").read_text())["cfd"]["table_window"]
@@ -206,7 +206,7 @@ def test_killed_cfd_job_leaves_no_artefact_and_resumes_from_its_checkpoint(tmp_p
 
 
 def test_a_copy_with_nothing_beside_it_plans_everything_and_builds_table1(tmp_path, published):
-    """Issue 10: nothing the workflow reads lies outside the checkout."""
+    """A clone runs on its own: nothing the workflow reads lies outside the checkout."""
     work = copy_workflow(tmp_path)
     assert planned_rules(snakemake(work, "-n"))["all"] == 1
     result = snakemake(work, "results/tables/table1.csv")
@@ -234,7 +234,7 @@ runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake})
 
 
 def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
-    """Issue 9 item 9: the rule's log, which Snakemake shows on failure, has everything."""
+    """The rule's log, which Snakemake shows on failure, has everything."""
     log = tmp_path / "stage.log"
     result = subprocess.run(
         [sys.executable, "-c", STAGE_DRIVER, str(log), str(REPO / "workflow/scripts/stage.py")],
@@ -273,7 +273,7 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("published", "../elsewhere/published.yaml",
      "published: '../elsewhere/published.yaml' lies outside the checkout"),
     ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
-    # issue 9 item 3: values the schema accepts but that make nonsense
+    # values the schema accepts but that make nonsense
     ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
     ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
     ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
@@ -287,7 +287,7 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
     ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
                                 "intervals cfd.dt * cfd.sample_every = 1"),
-    # issue 11: the convergence studies
+    # the convergence studies
     ("cfd.convergence.dt.1", 0.5, "cfd.convergence.dt.1: 0.5 equals cfd.dt"),
     ("cfd.convergence.dt.1", 0.7, "cfd.convergence.dt.1: 150 = cfd.table_window is not a "
                                   "whole number of its sample intervals 0.7"),

@@ -2,7 +2,7 @@
 
 Every Table 3 run has a grid study (the production grid and two more of its family, at the
 production dt) and a time-step study (the production dt and two more, on the production
-grid), each run to Table 3's window or beyond (issue 11 item 2).  The production run is one
+grid), each run to Table 3's window or beyond.  The production run is one
 member of both; in the paper's configuration it is the finest of each, so the studies
 estimate the error of what the table reports (Roache's grid convergence index).  Each
 reproduced value carries the discretisation uncertainty of the production run estimated from

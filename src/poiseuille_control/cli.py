@@ -1,4 +1,4 @@
-"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (issue 2, section 5).
+"""Command line: ``python -m poiseuille_control {bound,eigs,optimal} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
@@ -140,7 +140,8 @@ def _bound(args: argparse.Namespace) -> dict:
     out = {"system": args.system, "theta": theta, "t_max": t_max}
     if args.N_study:
         # the given N is the finest member, so the study estimates the error of its result
-        # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0, issue 8)
+        # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0 with
+        # discretisation galerkin, docs/model.md)
         degrees = study_degrees(args.N)
         members = [(theta, t_max)] + [_bound_at(args, N) for N in degrees[1:]]
         h = [1.0 / N for N in degrees]

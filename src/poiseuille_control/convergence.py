@@ -1,4 +1,4 @@
-"""Discretisation uncertainty from three-member refinement studies (issue 11 item 2).
+"""Discretisation uncertainty from three-member refinement studies (Roache's GCI).
 
 A quantity f computed at three resolutions h1 < h2 < h3 (grid spacing or time step) is fitted
 by f(h) = f* + C h^p (Richardson extrapolation).  The observed order p is solved from the

@@ -12,7 +12,7 @@ State vector (eq. 5A), complex: Chebyshev coefficients of v and eta with the bou
 conditions built in, then the two wall velocities.  Inputs are the rates of change of the
 wall velocities, u = d/dt [v_u, v_l], so the model contains two integrators.
 
-Discretisation (issue 8).  All but the strong-form options project both equations onto the
+Discretisation (docs/model.md).  All but the strong-form options project both equations onto the
 trial space in the energy inner product (test space = trial space, exact Gauss-Legendre
 quadrature).  Then x^H Q dx/dt = <x, L x>_E exactly, so the discrete energy obeys the
 Reynolds-Orr inequality dE/dt <= max|U'| E at every N: no spurious short-time growth at any

@@ -206,7 +206,7 @@ def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: fl
                           beta: float, reynolds: float, N: int, r: float, s: float,
                           process_noise: str, dt: float, t_end: float, discretisation: str,
                           measurement: str, theta_est: str) -> None:
-    """Table 2's estimator entries for every discretisation and reading (issue 10)."""
+    """Table 2's estimator entries for every discretisation and reading (docs/lqe_readings.md)."""
     rows = reading_rows(_published(published)["table2"], FlowParameters(alpha, beta, reynolds,
                         int(N)), r, s, process_noise, dt, t_end,
                         {"discretisation": discretisation, "measurement": measurement,
@@ -292,7 +292,7 @@ def table3_stage(published: str, csv_path: str, md_path: str, window: float,
 
 def cfd_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
     """Every Table 3 run on three grids and three time steps: members, observed order,
-    extrapolated value and the production run's uncertainty (issue 11 item 2)."""
+    extrapolated value and the production run's uncertainty (Roache's GCI)."""
     write_convergence_table(convergence_rows(runs, window), csv_path, md_path, window)
 
 

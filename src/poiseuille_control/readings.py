@@ -1,4 +1,4 @@
-"""Table 2's estimator entries under every reading the paper leaves open (issue 10).
+"""Table 2's estimator entries under every reading the paper leaves open (docs/lqe_readings.md).
 
 The paper does not say which wall shear the estimator measures, in which units, nor how
 Table 2's theta_Est is defined (section 5.1 says the error energy; its numbers look like

@@ -304,7 +304,7 @@ def lqe(
       conditioning (the residual) differs.
     - ``wall_variance``: the wall-velocity variance of :func:`process_noise`.
 
-    W lives on the no-slip fields' X_cp; the weak model (issue 8) receives the same noise
+    W lives on the no-slip fields' X_cp; the weak model (docs/model.md) receives the same noise
     fields through ``model.noise_fields`` and is designed in its own X_cp coordinates.
     """
     _positive_weight("measurement noise weight s", s)

@@ -21,7 +21,7 @@ from .energy import base_flow_energy
 from .linsim import peak, peak_index
 
 COLUMNS = ("quantity", "paper", "reproduced", "rel_error", "reading")
-# Table 3 (issue 11): the discretisation uncertainty of each reproduced value, from the
+# Table 3: the discretisation uncertainty of each reproduced value, from the
 # grid and time-step studies (cfd_tables), and whether |reproduced - paper| exceeds it.
 UNCERTAINTY_COLUMNS = ("u_grid", "u_dt", "u_total", "paper_rounding", "exceeds")
 
@@ -302,7 +302,7 @@ def text_values(artefacts: Mapping[str, str], window: float, s: float | None = N
     values["extra.lqr_fluid_transpired_change_last_tenth"] = float(
         lqr_sim["transpired_change_last_tenth"])
     # the LQG 1e4 E0 instability by its onset (NaN: stable) and the energy it has reached at
-    # the end of Table 3's window (the paper gives both: issue 11 item 5)
+    # the end of Table 3's window (the paper gives both)
     run, attrs = read_h5(artefacts["cfd_lqg_m10000"])
     values["nonlinear_text.onset_erratic"] = float(attrs["onset"])
     values["extra.lqg_large_energy_at_window_end"] = float(np.interp(window, run["t"],

@@ -1,4 +1,5 @@
-"""Second-order time accuracy of the controlled runs (issue 11 item 1).
+"""Second-order time accuracy of the controlled runs: the wall velocity is integrated
+by AB2, like the convection, so control costs no order.
 
 The plant (CN/AB2 projection scheme) is second order by itself (test_time_order.py); here the
 loop is closed.  LQR: the wall velocities integrate the control rate -K X.  LQG: in addition

@@ -106,7 +106,8 @@ def test_first_order_hold_is_exact_for_a_linear_measurement():
 @pytest.mark.parametrize("system", ["lqr", "lqg"])
 def test_state_energy_is_the_mesh_mode_energy_with_moving_walls(system, tmp_path):
     """Linear regime, walls moving from t = 0 (LQR X_worst): the projected states carry the
-    mesh's beta-mode energy at every sample (issue 11 item 6: the ratio was 110 at t = 0)."""
+    mesh's beta-mode energy at every sample (a minimum-norm fit of every basis function made
+    the ratio 110 at t = 0)."""
     m = paper_model(30)
     reg = lqr(m, 128.0)
     x0 = closed_loop_bound(m, reg.K_complex).x_worst

@@ -1,4 +1,5 @@
-"""The estimator's measurement from the mesh at the production grid (issue 11 item 4).
+"""The estimator's measurement from the mesh at the production grid: a
+wall-shear formula that forced the zero wall value moved the large LQG run by 20 %.
 
 A divergence-free mesh field is built from analytic beta-mode profiles with wall
 transpiration and a thin near-wall streak layer, so its wall shear is known exactly.  The

@@ -146,7 +146,7 @@ def test_coarse_run_to_t100_is_fast(tmp_path, caplog):
     assert any("ETA" in r.getMessage() for r in caplog.records)
 
 
-# Issue 9 item 1: a checkpoint of another run was resumed after a config change.
+# Regression: a checkpoint of another run was resumed after a config change.
 
 def _interrupted(path, init, **kwargs):
     controller = IntegralController(kwargs["grid"], kwargs["dt"], interrupt_after=5.05)

@@ -1,4 +1,4 @@
-"""The sustained-exponential-growth criterion on synthetic histories (issue 11 item 5)."""
+"""The sustained-exponential-growth criterion on synthetic histories."""
 
 import numpy as np
 import pytest

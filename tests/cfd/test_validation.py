@@ -1,7 +1,7 @@
-"""Small-amplitude non-linear runs reproduce the linear results (issue 4 validation, §6.7).
+"""Small-amplitude non-linear runs reproduce the linear results (validation, §6.7).
 
 Model N = 30 for the gains (converged for LQR, section 6.1), mesh 64 x 16, dt = 0.05; the
-tolerances are the issue's: OL peak E/E(0) within 1 % of the linear 4896.9 at a time within
+tolerances are the validation's: OL peak E/E(0) within 1 % of the linear 4896.9 at a time within
 2 %, LQR within 1 % of 848.8, LQG within 2 % of the linear LQG value, and the energy of the
 projected states within 0.3 % of the mesh energy at the LQR peak.
 """

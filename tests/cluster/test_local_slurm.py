@@ -1,4 +1,4 @@
-"""The workflow through a real SLURM (issue 5): runs tests/cluster/run-local-slurm.sh.
+"""The workflow through a real SLURM: runs tests/cluster/run-local-slurm.sh.
 
 It installs slurm-wlm and munge with apt and starts a private one-node cluster, so it runs
 only where that is wanted: in CI (CI=true, as root) or when POISEUILLE_SLURM_TEST=1.

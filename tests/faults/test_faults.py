@@ -1,4 +1,4 @@
-"""The workflow under faults, on config/quick.yaml (issue 9): each case ends in one clear
+"""The workflow under faults, on config/quick.yaml (docs/faults.md): each case ends in one clear
 refusal or in artefacts identical (same content seal) to those of a clean run.
 
 Faults are injected into the Snakemake jobs by ``hooks/sitecustomize.py`` (on PYTHONPATH):
@@ -221,7 +221,8 @@ def test_damaged_artefact_is_refused_in_one_line_and_rebuilt_after_deleting_it(
 
 
 def test_stale_checkpoint_after_a_config_change_is_not_resumed(killed_cfd, clean, tmp_path):
-    """Issue 9 item 1: kill after the first checkpoint, double energy.v_max, rerun."""
+    """Regression (a stale checkpoint was resumed): kill after the first checkpoint, double
+    energy.v_max, rerun."""
     work = copy_of(killed_cfd, tmp_path, keep=None)
     changed = changed_config(work, lambda c: c["energy"].update(v_max=2e-4), base=CONFIG)
     succeeded(run(work, CFD, config=changed))

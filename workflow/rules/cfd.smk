@@ -33,7 +33,7 @@ rule cfd_run:
         "../scripts/stage.py"
 
 
-# Convergence studies (issue 11 item 2): every Table 3 run again, to Table 3's window (the
+# Convergence studies (Table 3's uncertainty): every Table 3 run again, to Table 3's window (the
 # runs in cfd.convergence.to_t_end: to cfd.t_end, for their onset), on two more grids of
 # cfd.grid's family (at cfd.dt) and at two more time steps (on cfd.grid); the production run
 # is the third member of both.

@@ -49,7 +49,7 @@ def check_finite(value, key: str = "") -> None:
 
 
 def check_published(path: str) -> None:
-    """A clone must run with nothing beside it (issue 10): inputs live in the checkout."""
+    """A clone must run with nothing beside it: inputs live in the checkout."""
     root = Path(workflow.basedir).resolve()
     if not Path(path).resolve().is_relative_to(root):
         refuse("published", f"{path!r} lies outside the checkout {root}")
@@ -64,11 +64,11 @@ def whole_multiple(a: float, b: float) -> bool:
 
 
 def check_times(cfg: dict) -> None:
-    """Cross-field checks the schema cannot express (issue 9 item 3).
+    """Cross-field checks the schema cannot express.
 
     Each run is a whole number (>= 2) of time steps, and each CFD run covers the window
     Table 3 takes its maxima over, so no table compares a truncated run with a full one.
-    The convergence studies (issue 11) run to the window (or to cfd.t_end): each member's
+    The convergence studies (Table 3's uncertainty) run to the window (or to cfd.t_end): each member's
     samples reach the window exactly, and its grid is another member of cfd.grid's family.
     """
     linsim, cfd = cfg["linsim"], cfg["cfd"]

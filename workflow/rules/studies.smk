@@ -1,4 +1,4 @@
-# Studies beyond the paper (issue 12), `make studies`: growth and control maps over
+# Studies beyond the paper (docs/studies.md), `make studies`: growth and control maps over
 # (alpha, beta), Reynolds scaling of the worst pair, off-design robustness of the paper's
 # LQR and LQG.  Every study runs as chunks, each its own job whose artefact path spells
 # out the parameters it was computed with, so a changed grid or N reruns only the chunks

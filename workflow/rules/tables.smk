@@ -117,7 +117,7 @@ rule table_text:
 
 
 # Table 2's estimator entries for each discretisation, measurement and theta_Est definition
-# (issue 10): the adopted reading beside the literal ones.
+# (docs/lqe_readings.md): the adopted reading beside the literal ones.
 rule table2_readings:
     input:
         published=config["published"],

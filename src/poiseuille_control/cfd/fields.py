@@ -129,9 +129,9 @@ def wall_shear(fields: Fields, grid: Grid) -> dict[str, complex]:
     an O(dy^2) wall slip (and the pressure projection adds one to w), so a formula that forces
     the zero wall value errs by O(dy^2) / dy_0 = O(dy).  At the production grid that error was
     0.5-1 % on du/dy and 5-10 % on dw/dy, enough to move the large-amplitude LQG run by 20 %
-    (issue 11 item 4).  The four-point extrapolation is third order on a smooth sampled field
-    and second order on the solver's fields.  Keys: ``dudy_upper``, ``dudy_lower``,
-    ``dwdy_upper``, ``dwdy_lower`` (upper: y=+1, lower: y=-1; d/dy, not d/dn).
+    (tests/cfd/test_measurement.py).  The four-point extrapolation is third order on a
+    smooth sampled field and second order on the solver's fields.  Keys: ``dudy_upper``,
+    ``dudy_lower``, ``dwdy_upper``, ``dwdy_lower`` (upper: y=+1, lower: y=-1; d/dy, not d/dn).
     """
     p = fourier_profiles(fields, grid)
     lower, upper = _shear_weights(grid)
