@@ -57,6 +57,9 @@ def _log_contours(fig, ax, d: dict, values, label: str) -> None:
     ticks = [t for t in (m * 10.0**e for e in range(int(np.floor(np.log10(lo))),
                                                     int(np.ceil(np.log10(hi))) + 1)
                          for m in (1, 2, 5)) if lo <= t <= hi]
+    if len(ticks) < 2:  # less than a decade: a few rounded values across the range
+        ticks = [t for t in sorted({float(f"{v:.2g}") for v in np.geomspace(lo, hi, 5)})
+                 if lo <= t <= hi]
     bar = fig.colorbar(cs, ax=ax, label=label, ticks=ticks if len(ticks) >= 2 else None)
     bar.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     bar.ax.yaxis.set_minor_formatter(NullFormatter())
