@@ -291,7 +291,7 @@ def convergence(Ns: Sequence[int], discretisation: str, outputs: str, stress: bo
         ol, _, cl = control(N, discretisation)
         r = evaluate(Reading("", outputs, stress), N, discretisation)
         cells = [_cell(r.peaks[q][0], paper[q]) for q in QUANTITIES]
-        plant_poles = np.linalg.eigvals(plant(N, discretisation).A_velocity_internal)
+        plant_poles = np.linalg.eigvals(plant(N, discretisation).bound_system()[0])
         flag = " †" if not r.residual < LQE_RESIDUAL_MAX else ""
         lines.append(f"| {N} | {ol.theta:.2f} | {cl.theta:.2f} | " + " | ".join(cells)
                      + f" | {r.residual:.1e}{flag} | {r.slowest.real:.5f}"

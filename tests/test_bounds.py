@@ -9,6 +9,7 @@ from poiseuille_control.bounds import (
     closed_loop_bound,
     diachronic_bound,
     open_loop_bound,
+    peak_phase,
     transient_bound,
     walls_at_rest_bound,
 )
@@ -183,4 +184,16 @@ def test_walls_at_rest_bound_compares_lqr_with_the_open_loop_on_the_same_states(
     assert rest.theta <= every.theta
     np.testing.assert_allclose(rest.x_worst[m.layout.wall], 0, atol=1e-12)
     assert walls_at_rest_bound(m, K, every).theta == pytest.approx(rest.theta, rel=1e-10)
+
+
+def test_peak_phase_makes_each_vector_real_and_positive_at_its_peak():
+    rng = np.random.default_rng(3)
+    rows = rng.standard_normal((4, 9)) + 1j * rng.standard_normal((4, 9))
+    rows[3] = 0.0  # a zero vector keeps its phase
+    phased = rows * peak_phase(rows)[:, None]
+    for row, original in zip(phased[:3], rows[:3], strict=True):
+        peak = row[np.argmax(np.abs(row))]
+        assert peak.real > 0 and abs(peak.imag) < 1e-14 * abs(peak)
+        np.testing.assert_allclose(np.abs(row), np.abs(original))
+    assert peak_phase(rows)[3] == 1.0
 

@@ -340,10 +340,11 @@ class FlowBound:
     transient: TransientBound
 
 
-def vorticity_peak_phase(eta: NDArray) -> NDArray:
-    """Unit factors that make each profile eta (last axis: y) real and positive where |eta|
-    peaks: the paper's phase convention for X_worst and eigenvectors (section 6.4).  The one
-    phase rule; a zero profile keeps its phase (factor 1)."""
+def peak_phase(eta: NDArray) -> NDArray:
+    """Unit factors that make each vector (last axis) real and positive where its magnitude
+    peaks: the paper's phase convention, applied to the vorticity profile of X_worst and of
+    the eigenvectors (section 6.4) and to the eigenvectors in energy coordinates.  The one
+    phase rule; a zero vector keeps its phase (factor 1)."""
     eta = np.asarray(eta)
     peak = np.take_along_axis(eta, np.argmax(np.abs(eta), axis=-1)[..., None], axis=-1)[..., 0]
     return np.where(np.abs(peak) > 0, np.abs(peak) / np.where(peak == 0, 1, peak), 1.0)
@@ -351,7 +352,7 @@ def vorticity_peak_phase(eta: NDArray) -> NDArray:
 
 def _phase_vorticity_real(model, x: NDArray) -> NDArray:
     y = np.cos(np.linspace(0.0, np.pi, 801))
-    return x * vorticity_peak_phase(model.profiles(x, y)["eta"])
+    return x * peak_phase(model.profiles(x, y)["eta"])
 
 
 def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:

@@ -42,7 +42,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from .bounds import FlowBound, closed_loop_bound, open_loop_bound, vorticity_peak_phase
+from .bounds import FlowBound, closed_loop_bound, open_loop_bound, peak_phase
 from .energy import energy_factor
 from .model import PlantModel
 
@@ -104,8 +104,7 @@ def energy_eigenvectors(A_internal: NDArray, factor: NDArray) -> EnergyEigensyst
     eigenvalues, V = eigenvalues[order], V[:, order]
     psi = R_S @ V
     psi = psi / np.linalg.norm(psi, axis=0)
-    peak = psi[np.argmax(np.abs(psi), axis=0), np.arange(psi.shape[1])]
-    psi = psi * (np.abs(peak) / peak)[None, :]
+    psi = psi * peak_phase(psi.T)[None, :]
     states = sla.solve_triangular(R_S, psi)
     return EnergyEigensystem(eigenvalues, psi, states)
 
@@ -229,7 +228,7 @@ def modal_analysis(
     x_internal = np.zeros((layout.size, n_prof), dtype=complex)
     x_internal[states] = eig.states[:, :n_prof]
     profiles = model.profiles(model.to_paper @ x_internal, y)
-    phase = vorticity_peak_phase(profiles["eta"].T)[:, None]
+    phase = peak_phase(profiles["eta"].T)[:, None]
     eta, v = profiles["eta"].T * phase, profiles["v"].T * phase
     return {
         "system": system,
