@@ -22,7 +22,7 @@ help:
 	@echo "make test-fast      the tests without the workflow runs and the slowest numerics (edit loop)"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
-	@echo "make readme         make paper, then copy its tables into README.md"
+	@echo "make readme         make paper, then copy its tables into docs/results.md"
 	@echo "make verify         check every artefact of results/ (paper, quick and studies end with it)"
 	@echo "make lint           ruff, snakefmt --check, snakemake --lint (exceptions: workflow/README.md)"
 	@echo "make studies        maps over (alpha, beta), R scaling, robustness (results/studies/)"
@@ -82,15 +82,15 @@ studies-quick: $(STAMP)
 verify: $(STAMP)
 	$(VERIFY) $(CONFIG)
 
-# The only step that writes a tracked file: README.md's tables, from the paper config's
-# summary (the DAG declares results/tables/summary.md and never touches README.md).
+# The only step that writes a tracked file: docs/results.md's tables, from the paper config's
+# summary (the DAG declares results/tables/summary.md and never touches docs/).
 readme: paper
-	$(BIN)/python -m poiseuille_control.readme --readme README.md --summary results/tables/summary.md
+	$(BIN)/python -m poiseuille_control.readme --page docs/results.md --summary results/tables/summary.md
 
 # The lint test checks that `snakemake --lint` reports only the exceptions documented in
 # workflow/README.md, and that snakefmt leaves the workflow files unchanged.
 lint: $(STAMP)
-	$(BIN)/ruff check src tests workflow benchmarks studies
+	$(BIN)/ruff check src tests workflow benchmarks research
 	$(BIN)/snakefmt --check Snakefile workflow
 	$(THREAD_ENV) $(BIN)/python -m pytest -q tests/test_lint.py
 

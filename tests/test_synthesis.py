@@ -159,7 +159,7 @@ def test_lqe_gain_does_not_depend_on_the_design_basis():
 
 def test_weak_model_receives_the_no_slip_models_noise_fields():
     """W lives on the no-slip X_cp: the weak model's noise directions are the very fields of
-    the strong model's T_cp^-1, so the two estimators are one design (docs/weak_noslip.md)."""
+    the strong model's T_cp^-1, so the two estimators are one design (docs/model.md)."""
     weak, strong = paper_model(24), paper_model(24, discretisation="galerkin")
     assert strong.noise_points["v"].tolist() == strong.collocation_points["v"].tolist()
     y = np.linspace(-1.0, 1.0, 31)
@@ -181,6 +181,20 @@ def test_lqe_on_the_control_by_velocity_plant_leaves_the_walls_alone():
     A_err = m.A_velocity_internal - (m.from_paper @ est.L_complex)[sl] @ m.C_internal[:, sl]
     np.testing.assert_allclose(np.sort_complex(est.poles),
                                np.sort_complex(np.linalg.eigvals(A_err)), rtol=1e-9)
+
+
+def test_regulator_and_estimator_poles_are_their_error_and_closed_loop_eigenvalues():
+    """Both designs return gain, Riccati solution and poles; the slowest estimator pole is
+    the complex eigenvalue of A - LC of largest real part."""
+    m = paper_model(16, "both")
+    reg, est = synthesis.lqr(m, 128.0), synthesis.lqe(m, 2**-6, "tuned-outer")
+    np.testing.assert_allclose(np.sort_complex(reg.poles),
+                               np.sort_complex(np.linalg.eigvals(m.closed_loop(reg.K_complex))),
+                               rtol=1e-9)
+    assert np.all(reg.poles.real < 0) and reg.P.shape == reg.riccati.P.shape
+    slowest = est.slowest_pole
+    assert isinstance(slowest, complex) and slowest in est.poles
+    assert slowest.real == est.poles.real.max()
 
 
 def test_lqe_residual_threshold_can_be_lifted_but_not_silently_missed():

@@ -1,9 +1,9 @@
-"""The Snakemake workflow end to end on config/quick.yaml, and what a change reruns (issue 5).
+"""The Snakemake workflow end to end on config/quick.yaml, and what a change reruns.
 
 Runs on a temporary copy of the tracked files (``git ls-files``) in a folder with nothing
 beside it, so the checkout's results/ is never touched and nothing outside the checkout is
-read (issue 10). The copy is its own git repository, so a test can check that the workflow
-leaves every tracked file as it was (issue 9 item 6).
+read (a clone must run on its own). The copy is its own git repository, so a test can check
+that the workflow leaves every tracked file as it was.
 """
 
 from __future__ import annotations
@@ -98,7 +98,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
 
 
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
-    """Issue 9 item 6 / issue 10 item 2: after the whole DAG the checkout is clean, so an
+    """After the whole DAG the checkout is clean, so an
     artefact's git_revision never gets '+dirty' from the workflow's own writes."""
     changed = git(finished, "status", "--porcelain", "--untracked-files=all",
                   "--", ".", ":!config/changed.yaml")  # written by the rerun tests below
@@ -135,7 +135,7 @@ def test_changing_the_cfd_grid_reruns_only_the_cfd_and_what_shows_it(finished):
 
 
 def test_table3_shows_each_value_with_its_uncertainty_and_the_onset(finished, published):
-    """Issue 11 items 2 and 5: uncertainties from the studies in the workflow."""
+    """Table 3's uncertainties from the convergence studies in the workflow."""
     with open(finished / "results/tables/table3.csv") as f:
         rows = {row["quantity"]: row for row in csv.DictReader(f)}
     window = yaml.safe_load((finished / "config/quick.yaml").read_text())["cfd"]["table_window"]
@@ -198,7 +198,7 @@ runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake})
 
 
 def test_stage_script_logs_warnings_and_the_traceback(tmp_path):
-    """Issue 9 item 9: the rule's log, which Snakemake shows on failure, has everything."""
+    """The rule's log, which Snakemake shows on failure, has everything."""
     log = tmp_path / "stage.log"
     result = subprocess.run(
         [sys.executable, "-c", STAGE_DRIVER, str(log), str(REPO / "workflow/scripts/stage.py")],

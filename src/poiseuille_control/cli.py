@@ -139,7 +139,8 @@ def _bound(args: argparse.Namespace) -> dict:
     out = {"system": args.system, "theta": theta, "t_max": t_max}
     if args.N_study:
         # the given N is the finest member, so the study estimates the error of its result
-        # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0, issue 8)
+        # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0 with
+        # discretisation galerkin, docs/model.md)
         degrees = study_degrees(args.N)
         members = [(theta, t_max)] + [_bound_at(args, N) for N in degrees[1:]]
         h = [1.0 / N for N in degrees]
@@ -154,7 +155,7 @@ def _bound(args: argparse.Namespace) -> dict:
 
 def _eigs(args: argparse.Namespace) -> dict:
     model = _model(args)
-    eig = np.linalg.eigvals(model.A_velocity_internal)
+    eig = np.linalg.eigvals(model.bound_system()[0])
     eig = eig[np.argsort(-eig.real, kind="stable")]
     return {"eigenvalues": [[float(z.real), float(z.imag)] for z in eig]}
 

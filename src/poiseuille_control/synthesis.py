@@ -165,13 +165,15 @@ def _to_paper_basis(model: PlantModel, P_internal: NDArray) -> NDArray:
 
 @dataclass(frozen=True)
 class Regulator:
-    """LQR state feedback u = -K x for the real-split paper states (eq. 8)."""
+    """LQR state feedback u = -K x for the real-split paper states (eq. 8): the gain, the
+    Riccati solution and the closed-loop poles, as python-control's lqr returns K, S, E."""
 
     K: NDArray[np.float64]
     P: NDArray[np.float64]
     riccati: RiccatiSolution
     paper_basis_residual: float
     r: float
+    poles: NDArray[np.complex128]  # eigenvalues of A - B K (the complex model)
 
     @property
     def K_complex(self) -> NDArray[np.complex128]:
@@ -204,7 +206,9 @@ def lqr(
     A_p, B_p, R_r = real_form(model.A), real_form(model.B), real_form(R)
     paper_residual = riccati_residual(A_p, B_p, energy_matrix_real(model), R_r, P)
     K = np.linalg.solve(R_r, B_p.T @ P)
-    return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r)
+    poles = np.linalg.eigvals(model.closed_loop(complex_form(K)))
+    return Regulator(K=K, P=P, riccati=solution, paper_basis_residual=paper_residual, r=r,
+                     poles=poles)
 
 
 PROCESS_NOISE_CHOICES = ("tuned", "tuned-outer", "uniform", "tuned-outer-walls", "uniform-walls")
@@ -273,6 +277,11 @@ class Estimator:
     process_noise: str
     poles: NDArray[np.complex128]  # eigenvalues of A - L C, as python-control's lqe returns
 
+    @property
+    def slowest_pole(self) -> complex:
+        """The estimator pole of largest real part (complex, as every artefact stores it)."""
+        return complex(self.poles[np.argmax(self.poles.real)])
+
 
 def lqe(
     model: PlantModel, s: float, process_noise_kind: str = "tuned",
@@ -295,7 +304,7 @@ def lqe(
       conditioning (the residual) differs.
     - ``wall_variance``: the wall-velocity variance of :func:`process_noise`.
 
-    W lives on the no-slip fields' X_cp; the weak model (issue 8) receives the same noise
+    W lives on the no-slip fields' X_cp; the weak model (docs/model.md) receives the same noise
     fields through ``model.noise_fields`` and is designed in its own X_cp coordinates.
     """
     _positive_weight("measurement noise weight s", s)

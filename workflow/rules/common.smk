@@ -10,7 +10,7 @@ from poiseuille_control.config_checks import (
     check_setup,
     study_sample_every,
 )
-from poiseuille_control.plots import PAPER_FIGURES
+from poiseuille_control.plots import PAPER_FIGURES, REGISTRY, STUDY_FIGURES
 from poiseuille_control.runnames import run_name, study_input
 
 SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
@@ -59,7 +59,9 @@ FIGURES = list(PAPER_FIGURES)  # poiseuille_control.plots: the one figure regist
 
 
 def figure_files(names):
-    return [f"{RESULTS}/figures/{name}.{ext}" for name in names for ext in ("png", "pdf")]
+    return [
+        f"{RESULTS}/figures/{REGISTRY[name].stem}.{ext}" for name in names for ext in ("png", "pdf")
+    ]
 
 
 def all_targets():

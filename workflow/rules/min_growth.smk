@@ -237,13 +237,16 @@ rule beyond_table3:
 
 MG_LQG = run_name("lqg", max(MG_CFD["runs"]))  # config_checks: it is in cfd.runs
 MG_FIGURES = {
-    "study_min_growth_tradeoff": ("min_growth_tradeoff", {"tradeoff": f"{MGR}/tradeoff.h5"}),
+    "study_min_growth_tradeoff": (
+        REGISTRY["study_min_growth_tradeoff"].stem,
+        {"tradeoff": f"{MGR}/tradeoff.h5"},
+    ),
     "study_unavoidable_rate": (
-        "unavoidable_rate",
+        REGISTRY["study_unavoidable_rate"].stem,
         {"map": f"{MGR}/unavoidable_rate_map.h5"},
     ),
     "study_beyond_lqg": (
-        "beyond_lqg",
+        REGISTRY["study_beyond_lqg"].stem,
         {
             "lqg": f"{RESULTS}/cfd/{MG_LQG}.h5",
             **{loop: f"{MGR}/cfd/{run_name(loop, max(MG_CFD['runs']))}.h5" for loop in MG_LOOPS},

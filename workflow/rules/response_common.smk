@@ -25,22 +25,22 @@ def response_resolution(label):
 
 RESPONSE_FIGURES = {
     "study_response_map": (
-        "response_map",
+        REGISTRY["study_response_map"].stem,
         {"map": f"{SR}/response_map.h5"},
         response_resolution("ol"),
     ),
     "study_response_control_map": (
-        "response_control_map",
+        REGISTRY["study_response_control_map"].stem,
         {"map": f"{SR}/response_control_map.h5"},
         response_resolution(LQR_MAP),
     ),
     "study_response_scaling": (
-        "response_scaling",
+        REGISTRY["study_response_scaling"].stem,
         {"scaling": f"{SR}/response_scaling.h5"},
         None,
     ),
     "study_response_frequency": (
-        "response_frequency",
+        REGISTRY["study_response_frequency"].stem,
         {"frequency": f"{SR}/response_frequency.h5"},
         None,
     ),

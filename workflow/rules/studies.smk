@@ -1,4 +1,4 @@
-# Studies beyond the paper (issue 12), `make studies`: growth and control maps over
+# Studies beyond the paper (docs/studies.md), `make studies`: growth and control maps over
 # (alpha, beta), Reynolds scaling of the worst pair, off-design robustness of the paper's
 # LQR and LQG.  Every study runs as chunks, each its own job whose artefact path spells
 # out the parameters it was computed with, so a changed grid or N reruns only the chunks
@@ -268,7 +268,7 @@ rule robustness:
         "../scripts/stage.py"
 
 
-for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
+for _name, (_inputs, _resolution) in STUDY_FIGURE_INPUTS.items():
 
     rule:
         name:
@@ -278,9 +278,11 @@ for _name, (_stem, _inputs, _resolution) in STUDY_FIGURES.items():
             **({"resolution": _resolution} if _resolution else {}),
         output:
             output_png=report(
-                f"{SR}/{_stem}.png", caption=f"../report/{_name}.rst", category="Studies"
+                f"{SR}/{REGISTRY[_name].stem}.png",
+                caption=f"../report/{_name}.rst",
+                category="Studies",
             ),
-            output_pdf=f"{SR}/{_stem}.pdf",
+            output_pdf=f"{SR}/{REGISTRY[_name].stem}.pdf",
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         params:

@@ -50,7 +50,7 @@ rule table2:
         "../scripts/stage.py"
 
 
-# All Markdown tables in one file; `make readme` copies it into README.md (the DAG itself
+# All Markdown tables in one file; `make readme` copies it into docs/results.md (the DAG itself
 # writes no tracked file).
 rule summary:
     input:
@@ -117,7 +117,7 @@ rule table_text:
 
 
 # Table 2's estimator entries for each discretisation, measurement and theta_Est definition
-# (issue 10): the adopted reading beside the literal ones.
+# (docs/lqe_readings.md): the adopted reading beside the literal ones.
 rule table2_readings:
     input:
         published=config["published"],

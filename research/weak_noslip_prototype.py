@@ -1,4 +1,4 @@
-"""Weak (Nitsche) tangential no-slip for the transpiration-controlled OS-Squire model (issue 8).
+"""Weak (Nitsche) tangential no-slip for the transpiration-controlled OS-Squire model.
 
 Question: the project's Galerkin model builds v = Dv = 0 (and eta = 0) into the trial space, so
 the instantaneous response to a transpiration rate, an irrotational potential flow that slips
@@ -31,8 +31,8 @@ synthesis.solve_care of the package are used, on plain matrices):
 * Energy E = (1/8) int |v|^2 + (|Dv|^2 + |eta|^2)/k^2 of the discrete field (slip included),
   Gauss-Legendre with N + 4 nodes (all integrals exact).
 
-Usage: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python studies/weak_noslip_prototype.py
-(about a minute).  Prints Markdown tables (kept in docs/weak_noslip.md).
+Usage: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python research/weak_noslip_prototype.py
+(about a minute).  Prints Markdown tables (kept in docs/model.md).
 """
 
 from __future__ import annotations
