@@ -34,19 +34,23 @@ def main() -> None:
     model = build_model(FlowParameters(0.0, 2.044, 5000.0, args.N), "both", shear_stress=True)
     K_lqr = lqr(model, 128.0).K_complex
     start = time.process_time()
-    design = min_growth_feedback(model, K_lqr, args.order, starts=("lq",))
+    # the refinement stops at 80 % of the budget (wall time) with the best gain so far
+    design = min_growth_feedback(model, K_lqr, args.order, starts=("lq",),
+                                 time_limit=0.8 * args.budget)
     seconds = time.process_time() - start
     ec = EnergyCoordinates.of(model)
     start = time.process_time()
     full = refine_gain(ec.A, ec.B, ec.gain_from_paper(K_lqr))
     full_seconds = time.process_time() - start
-    best = min(full.theta, design.theta)
+    unlimited = min_growth_feedback(model, K_lqr, args.order, starts=("lq",)).theta
+    best = min(full.theta, design.theta, unlimited)
     within = design.theta / best - 1.0
     print(f"N = {args.N}, (alpha, beta, R) = (0, 2.044, 5000), LQR theta = "
           f"{design.theta_lq:.6f} (r = 128)")
     print(f"reduced design (order {design.order}): theta = {design.theta:.6f} from the "
           f"{design.start} gain in {seconds:.1f} s CPU (target <= {args.budget:g} s)")
-    print(f"full-order refinement: theta = {full.theta:.6f} in {full_seconds:.1f} s CPU")
+    print(f"full-order refinement: theta = {full.theta:.6f} in {full_seconds:.1f} s CPU; "
+          f"the reduced design without a time limit: {unlimited:.6f}")
     print(f"reduced design within {100 * within:.3f} % of the best found (target <= 1 %): "
           f"{'met' if within <= 0.01 and seconds <= args.budget else 'NOT met'}")
 

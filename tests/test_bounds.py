@@ -136,7 +136,8 @@ def test_open_loop_bound_converges_by_N_20():
 def test_worst_initial_condition_and_E0(published):
     """x_worst has unit energy, grows to theta; E_0 (max v = 1e-4) is the paper's 2.26e-9.
 
-    Measured 2.244e-9 with E = (1/8) int |u|^2 dy: 0.7 % below the published value (README).
+    Measured 2.244e-9 with E = (1/8) int |u|^2 dy: 0.7 % below the published value
+    (docs/results.md).
     """
     m = paper_model(60)
     b = open_loop_bound(m)

@@ -96,7 +96,7 @@ def test_estimator_error_obeys_the_separation_principle(with_regulator):
 def test_estimator_entries_of_table2(published):
     """Table 2 estimator entries with the reading of docs/lqe_readings.md (N = 50, which is
     converged to 0.1 %): both wall shear stresses measured, eq. 16 literal, theta_Est the
-    peak estimated energy.  Measured -0.9 %, -0.02 % and -4.0 % (README); checked to 2 %,
+    peak estimated energy.  Measured -0.9 %, -0.02 % and -4.0 % (docs/results.md); checked to 2 %,
     1 % and 5 %."""
     from poiseuille_control.model import FlowParameters, build_model
 
