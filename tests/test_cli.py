@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from poiseuille_control.cli import main
@@ -124,3 +125,34 @@ def test_reader_closing_the_pipe_stops_quietly():
     stderr = proc.stderr.read()
     assert proc.wait(timeout=60) == 141
     assert stderr == ""
+
+
+def test_min_growth_json_prints_the_design_and_its_lqr(capsys):
+    """The printed gain is the design's: its theta (from the paper's bound search on the
+    complex paper-state gain) is the printed theta, below LQR's at the same N."""
+    from poiseuille_control.bounds import closed_loop_bound
+    from poiseuille_control.model import FlowParameters, build_model
+
+    args = ["--alpha", "0", "--beta", "2.044", "--reynolds", "5000", "--N", "12"]
+    assert main(["min-growth", *args, "--order", "4", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("theta", "t_max", "peak_input", "gamma", "theta_lqr", "peak_input_lqr",
+                "unavoidable_rate", "solver_status", "K"):
+        assert key in out
+    K = np.array([[re + 1j * im for re, im in row] for row in out["K"]])
+    model = build_model(FlowParameters(0.0, 2.044, 5000.0, 12), "both", shear_stress=True)
+    assert K.shape == (2, model.layout.size)
+    assert closed_loop_bound(model, K).theta == pytest.approx(out["theta"], rel=1e-8)
+    assert out["theta"] < out["theta_lqr"] and out["unavoidable_rate"] > 0
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--order", "1"], "order must be >= 2"),
+    (["--input-bound", "0"], "input-bound must be > 0"),
+    (["--r", "nan"], "r must be finite"),
+])
+def test_min_growth_bad_input_one_line_exit_2(extra, needle):
+    result = run("min-growth", "--alpha", "0", "--beta", "2", "--reynolds", "5000",
+                 "--N", "12", *extra)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and needle in result.stderr

@@ -28,7 +28,8 @@ STUDY_RULES = {"study_map_resolution", "growth_map_chunk", "control_map_chunk", 
                "study_response_scaling", "study_response_frequency", "min_growth_design",
                "min_growth_tradeoff_point", "min_growth_tradeoff", "min_growth_convergence",
                "unavoidable_rate_map", "min_growth_cfd_run", "min_growth_cfd_member",
-               "beyond_table3", "study_min_growth_tradeoff", "study_unavoidable_rate",
+               "beyond_table3", "min_growth_summary", "study_min_growth_tradeoff",
+               "study_unavoidable_rate",
                "study_beyond_lqg"}
 
 
@@ -56,6 +57,8 @@ def test_studies_write_artefact_csv_and_figure_each(studied):
     for stem in ("min_growth_tradeoff", "unavoidable_rate", "beyond_lqg"):
         for ext in ("png", "pdf"):
             assert (studied / f"results/studies/{stem}.{ext}").stat().st_size > 200
+    summary = (studied / "results/studies/min_growth.md").read_text()
+    assert "`feedback.theta`" in summary and "`LQR+MinGrowthLQE.noise_h2`" in summary
     beyond = (studied / "results/studies/beyond_table3.md").read_text()
     for label in ("MinGrowth.m10000.E_max", "MinGrowthOF.m10000.E_est_max",
                   "MinGrowthOF.m10000.onset"):

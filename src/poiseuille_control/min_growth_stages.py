@@ -312,3 +312,56 @@ def beyond_table3_stage(csv: str, md: str, window: float, **runs: str) -> None:
               "X_worst and a zero estimate. onset: sustained exponential growth of E or of the "
               "wall velocity (NaN: stable). Uncertainties as in Table 3."]
     write_text(md, "\n".join(lines) + "\n")
+
+
+def summary_rows(design: dict, convergence: dict) -> list[dict]:
+    """One row per reported quantity of the min-growth study (its summary table)."""
+    rows = []
+    for loop, lq in (("feedback", "LQR"), ("estimator", "LQE")):
+        what = "theta" if loop == "feedback" else "theta_Error"
+        rows += [
+            {"quantity": f"{loop}.{what}", "value": float(design[f"{loop}/theta"]),
+             "LQ": float(design[f"{loop}/theta_lq"]), "note": f"min-growth against {lq}"},
+            {"quantity": f"{loop}.peak_input", "value": float(design[f"{loop}/peak_input"]),
+             "LQ": float(design[f"{loop}/peak_input_lq"]),
+             "note": "max_t of the gain's output for the worst unit-energy state"},
+            {"quantity": f"{loop}.gamma", "value": float(design[f"{loop}/gamma"]),
+             "LQ": math.nan, "note": "LMI certificate of the reduced loop"},
+            {"quantity": f"{loop}.theta_lmi", "value": float(design[f"{loop}/theta_lmi"]),
+             "LQ": math.nan, "note": "true theta of the LMI gain on the full model"},
+            {"quantity": f"{loop}.unavoidable_rate",
+             "value": float(design[f"{loop}/unavoidable_rate"]), "LQ": math.nan,
+             "note": "max (1/E) dE/dt at t = 0 where the gain cannot act"},
+        ]
+    for name in COMPENSATORS:
+        for field in ("theta", "theta_est", "max_E_error", "theta_error", "gain_norm",
+                      "noise_h2"):
+            rows.append({"quantity": f"{name}.{field}",
+                         "value": float(design[f"compensators/{name}/{field}"]),
+                         "LQ": math.nan, "note": "linear run from X_worst, zero estimate"})
+    study = [v.decode() if isinstance(v, bytes) else str(v) for v in convergence["study"]]
+    for i, kind in enumerate(study):
+        rows.append({"quantity": f"convergence.{kind}.order{int(convergence['order'][i])}"
+                                 f".N{int(convergence['N'][i])}",
+                     "value": float(convergence["theta"][i]),
+                     "LQ": float(convergence["theta_lqr"][i]),
+                     "note": "theta of the min-growth gain (LQR at the same N beside it)"})
+    return rows
+
+
+def summary_stage(design: str, convergence: str, csv: str, md: str) -> None:
+    """The min-growth study's numbers in one table (CSV and Markdown)."""
+    rows = summary_rows(read_h5(design)[0], read_h5(convergence)[0])
+    write_text(csv, to_csv(rows))
+    attrs = read_h5(design)[1]
+    lines = [f"### Min-growth control at the paper's point (N = {int(attrs['N'])}, reduced "
+             f"order {int(attrs['order'])})", "", "| quantity | min-growth | LQ | note |",
+             "|---|---:|---:|---|"]
+    for row in rows:
+        lq = "–" if math.isnan(row["LQ"]) else f"{row['LQ']:.6g}"
+        lines.append(f"| `{row['quantity']}` | {row['value']:.6g} | {lq} | {row['note']} |")
+    lines += ["", f"Best state feedback from the {attrs['feedback_start']} gain, best "
+              f"estimator from the {attrs['estimator_start']} gain; LMI solver status "
+              f"{attrs['feedback_solver_status']} / {attrs['estimator_solver_status']}. "
+              "Compensators: u = -K x_hat with the estimator gain named second."]
+    write_text(md, "\n".join(lines) + "\n")

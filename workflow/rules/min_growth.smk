@@ -27,6 +27,21 @@ rule min_growth_design:
         "../scripts/stage.py"
 
 
+rule min_growth_summary:
+    input:
+        design=f"{MGR}/design_N{N_PROD}.h5",
+        convergence=f"{MGR}/convergence.h5",
+    output:
+        csv=f"{SR}/min_growth.csv",
+        md=f"{SR}/min_growth.md",
+    log:
+        f"{RESULTS}/logs/studies/min_growth_summary.log",
+    params:
+        stage="min_growth_stages.summary_stage",
+    script:
+        "../scripts/stage.py"
+
+
 rule min_growth_tradeoff_point:
     output:
         output=f"{MGR}/tradeoff/r{{r}}.h5",

@@ -75,5 +75,5 @@ MG_FIGURES = {
 def min_growth_targets():
     figures = [f"{SR}/{stem}.{ext}" for stem, _ in MG_FIGURES.values() for ext in ("png", "pdf")]
     tables = [f"{SR}/beyond_table3.{ext}" for ext in ("csv", "md")]
-    tables += [f"{MGR}/tradeoff.md", f"{MGR}/convergence.csv", f"{MGR}/design_N{N_PROD}.h5"]
+    tables += [f"{MGR}/tradeoff.md", f"{SR}/min_growth.md", f"{SR}/min_growth.csv"]
     return figures + tables
