@@ -165,3 +165,18 @@ def test_bad_order_and_input_bound_are_refused():
         mg.reduction_basis(ec.A - ec.B @ ec.gain_from_paper(regulator.K_complex), ec.B, 1)
     with pytest.raises(ValueError, match="input bound"):
         mg.growth_lmi(*random_system(0), input_bound=-1.0)
+
+
+@pytest.mark.parametrize("discretisation", ["weak", "galerkin"])
+@pytest.mark.parametrize("alpha,beta,reynolds", [(0.7, 1.3, 3000.0), (1.5, 0.2, 800.0)])
+def test_the_unavoidable_rate_is_the_open_loop_rate(discretisation, alpha, beta, reynolds):
+    """Measured identity (docs/min_growth.md): the largest initial rate over null(B~^H) is
+    twice the numerical abscissa of the open loop with the walls at rest."""
+    from poiseuille_control.model import FlowParameters, build_model
+
+    model = build_model(FlowParameters(alpha, beta, reynolds, 16), "both", shear_stress=True,
+                        discretisation=discretisation)
+    ec = mg.EnergyCoordinates.of(model)
+    inner = model.layout.interior
+    assert mg.unavoidable_rate(ec.A, ec.B) == pytest.approx(
+        2 * mg.numerical_abscissa(ec.A[inner, inner]), rel=1e-10)

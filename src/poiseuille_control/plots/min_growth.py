@@ -47,26 +47,24 @@ def tradeoff_figure(data: dict, stem) -> None:
 
 
 def unavoidable_rate_figure(data: dict, stem) -> None:
-    """The unavoidable initial growth rate over (alpha, beta), and its ratio to the open
-    loop's largest rate (twice the numerical abscissa, walls at rest)."""
+    """The unavoidable initial growth rate over (alpha, beta), with how far it lies from the
+    open loop's largest rate (twice the numerical abscissa, walls at rest)."""
     d = data["map"]
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.0))
+    fig, ax = plt.subplots(figsize=(7.0, 5.2))
     a = d["attrs"]
-    fig.suptitle(f"growth no state feedback removes, R = {float(a['reynolds']):g}, "
-                 f"N = {int(a['N'])}", fontsize=10)
-    panels = [(d["unavoidable_rate"], r"$\max_{B^H x = 0} (1/E)\, dE/dt$ at $t = 0$",
-               "unavoidable initial growth rate"),
-              (d["unavoidable_rate"] / d["open_loop_rate"], "ratio",
-               "unavoidable rate / open-loop rate (walls at rest)")]
+    rate, open_loop = d["unavoidable_rate"], d["open_loop_rate"]
+    gap = float(np.nanmax(np.abs(rate / open_loop - 1.0)))
+    ax.set_title(f"growth no state feedback removes, R = {float(a['reynolds']):g}, "
+                 f"N = {int(a['N'])}\nmax over the grid of |rate / open-loop rate - 1| = "
+                 f"{gap:.1e}", fontsize=9)
+    _log_contours(fig, ax, d, np.where(rate > 0, rate, np.nan),
+                  r"$\max_{B^H x = 0} (1/E)\, dE/dt$ at $t = 0$")
     case = [float(x) for x in json.loads(a["paper_point"])]
-    for ax, (values, label, title) in zip(axes, panels, strict=True):
-        _log_contours(fig, ax, d, np.where(values > 0, values, np.nan), label)
-        ax.plot(*case, "ko", mfc="none", ms=9, mew=1.5, clip_on=False,
-                label=f"paper's point ({case[0]:g}, {case[1]:g})")
-        ax.set_xlabel("streamwise wavenumber α")
-        ax.set_ylabel("spanwise wavenumber β")
-        ax.set_title(title, fontsize=9)
-        ax.legend(fontsize=7, loc="upper right")
+    ax.plot(*case, "ko", mfc="none", ms=9, mew=1.5, clip_on=False,
+            label=f"paper's point ({case[0]:g}, {case[1]:g})")
+    ax.set_xlabel("streamwise wavenumber α")
+    ax.set_ylabel("spanwise wavenumber β")
+    ax.legend(fontsize=7, loc="upper right")
     save(fig, stem)
 
 
