@@ -114,8 +114,8 @@ def test_bad_input_one_line_exit_2(args, needle):
     assert result.stdout == ""
 
 
-def test_reader_closing_the_pipe_stops_quietly():
-    """`eigs ... | head -1`: no BrokenPipeError traceback, SIGPIPE's status 141."""
+def test_reader_closing_the_pipe_stops_with_one_line():
+    """`eigs ... | head -1`: no BrokenPipeError traceback, one line, SIGPIPE's status 141."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "poiseuille_control", "eigs", "--alpha", "1", "--beta", "0",
          "--reynolds", "10000", "--N", "20"],
@@ -124,7 +124,7 @@ def test_reader_closing_the_pipe_stops_quietly():
     proc.stdout.close()  # no reader at all: the first write fails with EPIPE
     stderr = proc.stderr.read()
     assert proc.wait(timeout=60) == 141
-    assert stderr == ""
+    assert stderr.splitlines() == ["poiseuille-control: output stopped: its reader closed the pipe"]
 
 
 def test_min_growth_json_prints_the_design_and_its_lqr(capsys):

@@ -6,9 +6,9 @@ arguments, an unstable system (infinite bound), a Riccati solution that misses t
 residual threshold (sections 6.1-6.2), numerical overflow, or running out of memory.
 N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
 50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
-output goes away (``... | head``) the command stops quietly with status 141, as a shell
-tool killed by SIGPIPE does; any other output failure (full disk, closed stdout) is one line
-and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
+output goes away (``... | head``) the command stops with one line and status 141, as a
+shell reports a tool killed by SIGPIPE; any other output failure (full disk, closed stdout)
+is one line and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
 """
 
 from __future__ import annotations

@@ -24,10 +24,10 @@ class OneLineErrorParser(argparse.ArgumentParser):
 def emit(prog: str, lines: Iterable[str]) -> int:
     """Print ``lines`` on stdout; 0, or the exit status of an output that failed.
 
-    A reader that went away (``| head``) is not an error of ours: quiet, status 141, as a
-    shell tool killed by SIGPIPE.  A full disk (``> /dev/full``), a closed stdout (``>&-``)
-    or any other write error is one line on stderr and status 2.  Either way stdout is then
-    pointed at /dev/null, so the interpreter's final flush does not raise again.
+    A reader that went away (``| head``) is one line on stderr and status 141, as a shell
+    reports a tool killed by SIGPIPE.  A full disk (``> /dev/full``), a closed stdout
+    (``>&-``) or any other write error is one line on stderr and status 2.  Either way
+    stdout is then pointed at /dev/null, so the interpreter's final flush does not raise.
     """
     try:
         if sys.stdout is None:  # started with stdout closed
@@ -37,6 +37,7 @@ def emit(prog: str, lines: Iterable[str]) -> int:
         sys.stdout.flush()  # a broken pipe or a full disk shows here, not at exit
     except BrokenPipeError:
         _silence_stdout()
+        print(f"{prog}: output stopped: its reader closed the pipe", file=sys.stderr)
         return EXIT_BROKEN_PIPE
     except OSError as err:
         _silence_stdout()

@@ -1,5 +1,5 @@
 """The command line when its output cannot be written: one line on stderr, a non-zero exit,
-no traceback (a reader that went away is the shell's quiet 141)."""
+no traceback (a reader that went away: status 141, as the shell reports SIGPIPE)."""
 
 from __future__ import annotations
 
@@ -37,6 +37,8 @@ def test_an_output_that_cannot_be_written_is_one_line(tmp_path, command, redirec
         f"poiseuille-control: error: cannot write the output: {problem}"]
 
 
-def test_a_reader_that_goes_away_is_a_quiet_141():
+def test_a_reader_that_goes_away_is_one_line_and_141():
     result = shell(f"{EIGS} | true")
-    assert (result.returncode, result.stderr) == (141, "")
+    assert result.returncode == 141
+    assert result.stderr.splitlines() == [
+        "poiseuille-control: output stopped: its reader closed the pipe"]
