@@ -90,14 +90,16 @@ class EnergyCoordinates:
         return K @ self.T @ self.model.from_paper
 
     def gain_from_paper(self, K_complex: NDArray) -> NDArray[np.complex128]:
-        return np.asarray(K_complex) @ self.model.to_paper @ self.T_inv
+        """K~ = K_internal T^-1 (``PlantModel.gain``: the gain on the internal states)."""
+        return self.model.gain(K_complex) @ self.T_inv
 
     def estimator_to_paper(self, L: NDArray) -> NDArray[np.complex128]:
         """The estimator gain on the complex paper states of an energy-coordinate L~."""
         return self.model.to_paper @ self.T_inv @ L
 
     def estimator_from_paper(self, L_complex: NDArray) -> NDArray[np.complex128]:
-        return self.T @ self.model.from_paper @ np.asarray(L_complex)
+        """L~ = T L_internal (``PlantModel.injection``: the gain on the internal states)."""
+        return self.T @ self.model.injection(L_complex)
 
 
 # -- the LMI certificate --------------------------------------------------------------------
