@@ -142,6 +142,7 @@ def test_min_growth_feedback_beats_lqr_on_the_paper_case():
     assert design.theta_lq == pytest.approx(closed_loop_bound(model, regulator.K_complex).theta,
                                             rel=1e-9)
     assert design.refined[design.start] == design.theta
+    assert design.peak_input <= design.max_effort * design.peak_input_lq
     with pytest.raises(ValueError, match="starts"):
         mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("nope",))
     assert design.unavoidable_rate > 0

@@ -498,6 +498,10 @@ class GrowthDesign:
     reduced loop under the LMI gain; NaN if the LMI failed), ``theta_lmi`` the true theta of
     the LMI gain on the full model.  ``peak_input`` is max_t ||u(t)|| (or max_t ||L y~||)
     for the worst unit-energy initial state, computed as a diachronic bound of the output.
+    The gain kept is the lowest theta among the refinements whose peak input is at most
+    ``max_effort`` times the LQ gain's (a high-gain loop is not a usable controller: it needs
+    the input and it stiffens the loop); ``refined`` and ``refined_peak_input`` hold every
+    refinement, kept or not.
     """
 
     gain: NDArray[np.complex128]
@@ -506,6 +510,8 @@ class GrowthDesign:
     peak_input: float
     start: str
     refined: dict[str, float]
+    refined_peak_input: dict[str, float]
+    max_effort: float
     gamma: float
     theta_lmi: float
     solver_status: str
@@ -517,6 +523,7 @@ class GrowthDesign:
 
 
 START_GAINS = ("lq", "lmi")
+MAX_EFFORT = 2.0  # the kept gain needs at most this times the LQ gain's peak input
 
 
 def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: float | None,
@@ -547,11 +554,15 @@ def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: floa
 def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
                    input_bound: float | None, time_limit: float,
                    to_paper: Callable[[NDArray], NDArray],
-                   starts: Sequence[str] = START_GAINS) -> GrowthDesign:
+                   starts: Sequence[str] = START_GAINS,
+                   max_effort: float = MAX_EFFORT) -> GrowthDesign:
     start_clock = time.perf_counter()
     refined, basis, certificate, status = _design(A, B, K_lq, order, input_bound, time_limit,
                                                   starts)
-    start = min(refined, key=lambda name: refined[name].theta)
+    peak_lq = output_peak(A - B @ K_lq, K_lq)[0]
+    peaks = {name: output_peak(A - B @ ref.K, ref.K)[0] for name, ref in refined.items()}
+    usable = [name for name in refined if peaks[name] <= max_effort * peak_lq] or ["lq"]
+    start = min(usable, key=lambda name: refined[name].theta)
     best = refined[start]
     theta_lq, _ = growth(A - B @ K_lq)
     theta_lmi = math.nan
@@ -562,11 +573,12 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
             theta_lmi = math.inf
     return GrowthDesign(
         gain=to_paper(best.K), theta=best.theta, t_max=best.t_max,
-        peak_input=output_peak(A - B @ best.K, best.K)[0], start=start,
+        peak_input=peaks[start], start=start,
         refined={name: ref.theta for name, ref in refined.items()},
+        refined_peak_input=peaks, max_effort=max_effort,
         gamma=certificate.gamma if certificate is not None else math.nan,
         theta_lmi=theta_lmi, solver_status=status, theta_lq=theta_lq,
-        peak_input_lq=output_peak(A - B @ K_lq, K_lq)[0],
+        peak_input_lq=peak_lq,
         unavoidable_rate=unavoidable_rate(A, B), order=basis.shape[1],
         seconds=time.perf_counter() - start_clock)
 

@@ -20,6 +20,7 @@ from .bounds import closed_loop_bound
 from .cfd_tables import group_runs, production_uncertainty, run_values, window_field
 from .linsim import simulate_estimator
 from .min_growth import (
+    MAX_EFFORT,
     EnergyCoordinates,
     GrowthDesign,
     growth,
@@ -43,7 +44,11 @@ DESIGN_FIELDS = ("theta", "t_max", "peak_input", "gamma", "theta_lmi", "theta_lq
 
 
 def _design_datasets(prefix: str, design: GrowthDesign) -> dict:
-    return {f"{prefix}/{name}": getattr(design, name) for name in DESIGN_FIELDS}
+    out = {f"{prefix}/{name}": getattr(design, name) for name in DESIGN_FIELDS}
+    for start, theta in design.refined.items():
+        out[f"{prefix}/refined/{start}/theta"] = theta
+        out[f"{prefix}/refined/{start}/peak_input"] = design.refined_peak_input[start]
+    return out
 
 
 def _design_attrs(prefix: str, design: GrowthDesign) -> dict:
@@ -325,6 +330,11 @@ def summary_rows(design: dict, convergence: dict) -> list[dict]:
             {"quantity": f"{loop}.peak_input", "value": float(design[f"{loop}/peak_input"]),
              "LQ": float(design[f"{loop}/peak_input_lq"]),
              "note": "max_t of the gain's output for the worst unit-energy state"},
+            *({"quantity": f"{loop}.refined_from_{start}.theta",
+               "value": float(design[f"{loop}/refined/{start}/theta"]), "LQ": math.nan,
+               "note": f"refined from the {start} gain, peak input "
+                       f"{float(design[f'{loop}/refined/{start}/peak_input']):.4g}"}
+              for start in ("lq", "lmi") if f"{loop}/refined/{start}/theta" in design),
             {"quantity": f"{loop}.gamma", "value": float(design[f"{loop}/gamma"]),
              "LQ": math.nan, "note": "LMI certificate of the reduced loop"},
             {"quantity": f"{loop}.theta_lmi", "value": float(design[f"{loop}/theta_lmi"]),
@@ -360,8 +370,9 @@ def summary_stage(design: str, convergence: str, csv: str, md: str) -> None:
     for row in rows:
         lq = "–" if math.isnan(row["LQ"]) else f"{row['LQ']:.6g}"
         lines.append(f"| `{row['quantity']}` | {row['value']:.6g} | {lq} | {row['note']} |")
-    lines += ["", f"Best state feedback from the {attrs['feedback_start']} gain, best "
-              f"estimator from the {attrs['estimator_start']} gain; LMI solver status "
+    lines += ["", f"Kept: the state feedback refined from the {attrs['feedback_start']} gain, "
+              f"the estimator from the {attrs['estimator_start']} gain (the lowest theta "
+              f"with at most {MAX_EFFORT:g} times the LQ gain's peak input); LMI solver status "
               f"{attrs['feedback_solver_status']} / {attrs['estimator_solver_status']}. "
               "Compensators: u = -K x_hat with the estimator gain named second."]
     write_text(md, "\n".join(lines) + "\n")
