@@ -89,6 +89,8 @@ studies:
     t_end: 600.0
   min_growth:
     order: 4
+    starts: [lq]
+    rounds: 3
     N: 12
     r: [8, 128]
     mu: [1.0]
@@ -97,4 +99,4 @@ studies:
     map_N: 12
     cfd:
       runs: [10000]
-      t_end: 600.0
+      t_end: 300.0

@@ -225,9 +225,15 @@ properties:
       min_growth:
         type: object
         additionalProperties: false
-        required: [order, N, r, mu, orders, N_values, map_N, cfd]
+        required: [order, starts, rounds, N, r, mu, orders, N_values, map_N, cfd]
         properties:
           order: {type: integer, minimum: 2}
+          starts:
+            type: array
+            items: {enum: [lq, lmi]}
+            minItems: 1
+            uniqueItems: true
+          rounds: {type: integer, minimum: 1}
           N: {$ref: "#/definitions/N"}
           r:
             type: array

@@ -214,8 +214,11 @@ class Refinement:
     seconds: float
 
 
+MAX_ROUNDS = 16  # trust-region rounds of the minimax refinement
+
+
 def refine_gain(A: NDArray, B: NDArray, K0: NDArray, basis: NDArray | None = None,
-                time_limit: float = math.inf) -> Refinement:
+                time_limit: float = math.inf, max_rounds: int = MAX_ROUNDS) -> Refinement:
     """Minimise the true theta(A - B K) over K from K0 (:func:`minimax_polish`).
 
     With ``basis`` V (n x r, orthonormal columns) the gain moves as K = K0 + D V^H and only
@@ -225,7 +228,8 @@ def refine_gain(A: NDArray, B: NDArray, K0: NDArray, basis: NDArray | None = Non
     V = np.eye(A.shape[0]) if basis is None else np.asarray(basis)
     start_clock = time.perf_counter()
     theta_start = growth(A - B @ K0)[0]
-    K, rounds, evaluations = minimax_polish(A, B, K0, V, time_limit=time_limit)
+    K, rounds, evaluations = minimax_polish(A, B, K0, V, max_rounds=max_rounds,
+                                            time_limit=time_limit)
     theta, t_max = growth(A - B @ K)
     return Refinement(K, theta, t_max, theta_start, evaluations, rounds,
                       time.perf_counter() - start_clock)
@@ -314,7 +318,7 @@ def local_peaks(M: NDArray, fraction: float = PEAK_FRACTION) -> list[tuple[float
 
 
 def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: int = 20,
-                   max_rounds: int = 16, step: float = 0.05,
+                   max_rounds: int = MAX_ROUNDS, step: float = 0.05,
                    time_limit: float = math.inf) -> tuple[NDArray, int, int]:
     """min_K max_j epsilon(t_j(K); K) over the tracked local maxima t_j of epsilon(t), as the
     epigraph problem min s s.t. epsilon_j / theta_0 <= s (SLSQP): at the minimiser two or
@@ -527,7 +531,8 @@ MAX_EFFORT = 2.0  # the kept gain needs at most this times the LQ gain's peak in
 
 
 def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: float | None,
-            time_limit: float, starts: Sequence[str] = START_GAINS
+            time_limit: float, starts: Sequence[str] = START_GAINS,
+            max_rounds: int = MAX_ROUNDS
             ) -> tuple[dict, NDArray, GrowthCertificate | None, str]:
     """Refine from the LQ gain and from the reduced LMI gain (those in ``starts``); the
     caller keeps the lower theta."""
@@ -545,7 +550,8 @@ def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: floa
         gains["lmi"] = certificate.K
     except (SynthesisError, CertificateError) as err:
         status = f"failed: {err}"
-    refined = {name: refine_gain(A, B, K0, basis=basis, time_limit=time_limit)
+    refined = {name: refine_gain(A, B, K0, basis=basis, time_limit=time_limit,
+                                 max_rounds=max_rounds)
                for name, K0 in gains.items()
                if name in starts and np.all(np.linalg.eigvals(A - B @ K0).real < 0)}
     return refined, basis, certificate, status
@@ -555,10 +561,11 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
                    input_bound: float | None, time_limit: float,
                    to_paper: Callable[[NDArray], NDArray],
                    starts: Sequence[str] = START_GAINS,
-                   max_effort: float = MAX_EFFORT) -> GrowthDesign:
+                   max_effort: float = MAX_EFFORT,
+                   max_rounds: int = MAX_ROUNDS) -> GrowthDesign:
     start_clock = time.perf_counter()
     refined, basis, certificate, status = _design(A, B, K_lq, order, input_bound, time_limit,
-                                                  starts)
+                                                  starts, max_rounds)
     peak_lq = output_peak(A - B @ K_lq, K_lq)[0]
     peaks = {name: output_peak(A - B @ ref.K, ref.K)[0] for name, ref in refined.items()}
     usable = [name for name in refined if peaks[name] <= max_effort * peak_lq] or ["lq"]
@@ -585,18 +592,20 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
 
 def min_growth_feedback(model: PlantModel, K_lqr: NDArray, order: int = DEFAULT_ORDER,
                         input_bound: float | None = None, time_limit: float = math.inf,
-                        starts: Sequence[str] = START_GAINS) -> GrowthDesign:
+                        starts: Sequence[str] = START_GAINS, max_rounds: int = MAX_ROUNDS
+                        ) -> GrowthDesign:
     """Min-growth state feedback for the rate plant (eq. 5), refined from the LQR gain
     ``K_lqr`` (complex paper states, ``Regulator.K_complex``) and from the reduced LMI gain
     (``starts``); ``time_limit`` (seconds) caps each refinement."""
     ec = EnergyCoordinates.of(model)
     return _growth_design(ec.A, ec.B, ec.gain_from_paper(K_lqr), order, input_bound,
-                          time_limit, ec.gain_to_paper, starts)
+                          time_limit, ec.gain_to_paper, starts, max_rounds=max_rounds)
 
 
 def min_growth_estimator(model: PlantModel, L_lqe: NDArray, order: int = DEFAULT_ORDER,
                          input_bound: float | None = None, time_limit: float = math.inf,
-                         starts: Sequence[str] = START_GAINS) -> GrowthDesign:
+                         starts: Sequence[str] = START_GAINS, max_rounds: int = MAX_ROUNDS
+                         ) -> GrowthDesign:
     """Min-growth estimator: theta_Error of A - L C minimised as the dual feedback problem
     (A^H, C^H) with gain L^H, from the LQE gain ``L_lqe`` (``Estimator.L_complex``).
 
@@ -610,4 +619,4 @@ def min_growth_estimator(model: PlantModel, L_lqe: NDArray, order: int = DEFAULT
         return ec.estimator_to_paper(K.conj().T)
 
     return _growth_design(A_dual, B_dual, K_dual, order, input_bound, time_limit, to_paper,
-                          starts)
+                          starts, max_rounds=max_rounds)

@@ -21,6 +21,8 @@ from .cfd_tables import group_runs, production_uncertainty, run_values, window_f
 from .linsim import simulate_estimator
 from .min_growth import (
     MAX_EFFORT,
+    MAX_ROUNDS,
+    START_GAINS,
     EnergyCoordinates,
     GrowthDesign,
     growth,
@@ -92,17 +94,20 @@ COMPENSATORS = {  # name -> (state feedback, estimator)
 
 
 def design_stage(model_path: str, lqr_path: str, lqe_path: str, output: str, order: int,
-                 dt: float, t_end: float) -> None:
+                 dt: float, t_end: float, starts: Sequence[str] = START_GAINS,
+                 rounds: int = MAX_ROUNDS) -> None:
     """Min-growth state feedback and estimator at the production model, from the paper's
     LQR and LQE; the compensators' linear runs (as Table 2).  The artefact holds K_complex,
     L_complex and the min-growth loop's X_worst, as a CFD run reads them."""
     model = load_model(model_path)
     K_lqr = read_h5(lqr_path)[0]["K_complex"]
     L_lqe = read_h5(lqe_path)[0]["L_complex"]
-    feedback = min_growth_feedback(model, K_lqr, int(order))
+    feedback = min_growth_feedback(model, K_lqr, int(order), starts=starts,
+                                   max_rounds=int(rounds))
     log.info("state feedback: theta %.6g (LQR %.6g) from %s in %.0f s", feedback.theta,
              feedback.theta_lq, feedback.start, feedback.seconds)
-    estimator = min_growth_estimator(model, L_lqe, int(order))
+    estimator = min_growth_estimator(model, L_lqe, int(order), starts=starts,
+                                     max_rounds=int(rounds))
     log.info("estimator: theta_Error %.6g (LQE %.6g) from %s in %.0f s", estimator.theta,
              estimator.theta_lq, estimator.start, estimator.seconds)
     bound = closed_loop_bound(model, feedback.gain)
@@ -144,14 +149,15 @@ def _datasets_rows(data: dict, keys: Sequence[str], text: Sequence[str]) -> list
 
 def tradeoff_point_stage(output: str, alpha: float, beta: float, reynolds: float, N: int,
                          r: float, order: int, outputs: str = "both", shear_stress: bool = True,
-                         discretisation: str = "weak") -> None:
+                         discretisation: str = "weak", rounds: int = MAX_ROUNDS) -> None:
     """One point of the trade-off: the LQR gain of weight r and its min-growth refinement,
     each with theta and the peak input max_t ||u(t)|| of the worst unit-energy state."""
     model = _model(alpha, beta, reynolds, N, outputs, shear_stress, discretisation)
     ec = EnergyCoordinates.of(model)
     K = ec.gain_from_paper(lqr(model, float(r)).K_complex)
     M = ec.A - ec.B @ K
-    refined = refine_gain(ec.A, ec.B, K, basis=reduction_basis(M, ec.B, int(order)))
+    refined = refine_gain(ec.A, ec.B, K, basis=reduction_basis(M, ec.B, int(order)),
+                          max_rounds=int(rounds))
     rows = [{"family": "LQR", "parameter": float(r), "theta": growth(M)[0],
              "peak_input": output_peak(M, K)[0], "gamma": math.nan},
             {"family": "MinGrowth", "parameter": float(r), "theta": refined.theta,
@@ -233,7 +239,8 @@ def tradeoff_markdown(rows: list[dict], N: int, order: int) -> str:
 def convergence_stage(output: str, csv: str, alpha: float, beta: float, reynolds: float,
                       r: float, orders: Sequence[int], order: int, N_values: Sequence[int],
                       N: int, outputs: str = "both", shear_stress: bool = True,
-                      discretisation: str = "weak") -> None:
+                      discretisation: str = "weak", starts: Sequence[str] = START_GAINS,
+                      rounds: int = MAX_ROUNDS) -> None:
     """theta of the min-growth gain against the reduced order (at N) and against N (at
     ``order``), each refined from the LQR gain of weight r and evaluated on the full model."""
     rows = []
@@ -241,7 +248,8 @@ def convergence_stage(output: str, csv: str, alpha: float, beta: float, reynolds
     cases += [("N", int(order), int(n)) for n in N_values]
     for study, q, n in cases:
         model = _model(alpha, beta, reynolds, n, outputs, shear_stress, discretisation)
-        design = min_growth_feedback(model, lqr(model, float(r)).K_complex, q)
+        design = min_growth_feedback(model, lqr(model, float(r)).K_complex, q, starts=starts,
+                                     max_rounds=int(rounds))
         rows.append({"study": study, "order": q, "N": n, "theta": design.theta,
                      "t_max": design.t_max, "peak_input": design.peak_input,
                      "theta_lqr": design.theta_lq, "seconds": design.seconds})

@@ -21,6 +21,8 @@ rule min_growth_design:
     params:
         stage="min_growth_stages.design_stage",
         order=MG["order"],
+        starts=MG["starts"],
+        rounds=MG["rounds"],
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     script:
