@@ -90,7 +90,7 @@ studies:
   min_growth:
     order: 4
     starts: [lq]
-    rounds: 3
+    rounds: 1
     N: 12
     r: [8, 128]
     mu: [1.0]

@@ -246,10 +246,13 @@ def convergence_stage(output: str, csv: str, alpha: float, beta: float, reynolds
     rows = []
     cases = [("order", int(q), int(N)) for q in orders]
     cases += [("N", int(order), int(n)) for n in N_values]
+    designs: dict[tuple[int, int], GrowthDesign] = {}  # (order, N) is in both studies once
     for study, q, n in cases:
-        model = _model(alpha, beta, reynolds, n, outputs, shear_stress, discretisation)
-        design = min_growth_feedback(model, lqr(model, float(r)).K_complex, q, starts=starts,
-                                     max_rounds=int(rounds))
+        if (q, n) not in designs:
+            model = _model(alpha, beta, reynolds, n, outputs, shear_stress, discretisation)
+            designs[q, n] = min_growth_feedback(model, lqr(model, float(r)).K_complex, q,
+                                                starts=starts, max_rounds=int(rounds))
+        design = designs[q, n]
         rows.append({"study": study, "order": q, "N": n, "theta": design.theta,
                      "t_max": design.t_max, "peak_input": design.peak_input,
                      "theta_lqr": design.theta_lq, "seconds": design.seconds})
