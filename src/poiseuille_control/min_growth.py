@@ -236,8 +236,10 @@ def refine_gain(A: NDArray, B: NDArray, K0: NDArray, basis: NDArray | None = Non
 
 
 def epsilon_gradient(A: NDArray, B: NDArray, K: NDArray, t: float) -> tuple[float, NDArray]:
-    """epsilon(t) = sigma_max^2(e^{(A - B K) t}) and d epsilon / dK at fixed t (as in
-    :func:`growth_gradient`; at a local maximiser in t the same holds for the peak value)."""
+    """epsilon(t) = sigma_max^2(e^{(A - B K) t}) and d epsilon / dK at fixed t, by scipy's
+    expm_frechet: d sigma^2 = 2 sigma Re(u^H dPhi v) with (sigma, u, v) the top singular
+    triplet of Phi = e^{M t} and the adjoint of the Frechet derivative L(M t, .) being
+    L((M t)^H, .).  At a local maximiser in t the same holds for the peak value."""
     M = A - B @ K
     Phi = sla.expm(M * t)
     U, sigma, Vh = np.linalg.svd(Phi)
