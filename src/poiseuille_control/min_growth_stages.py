@@ -57,11 +57,9 @@ def _design_attrs(prefix: str, design: GrowthDesign) -> dict:
     return {f"{prefix}_start": design.start, f"{prefix}_solver_status": design.solver_status}
 
 
-def noise_amplification(model: PlantModel, L_complex: np.ndarray) -> float:
+def noise_amplification(ec: EnergyCoordinates, L: np.ndarray) -> float:
     """H2 norm from white measurement noise to the estimation error in the energy norm
-    (docs/response.md): de/dt = (A - L C) e - L n, output e."""
-    ec = EnergyCoordinates.of(model)
-    L = ec.estimator_from_paper(L_complex)
+    (docs/response.md): de/dt = (A - L C) e - L n, output e; L in energy coordinates."""
     eye = np.eye(len(ec.A), dtype=complex)
     return h2_norm(EnergySystem(ec.A - L @ ec.C, -L, eye))
 
@@ -82,7 +80,7 @@ def compensator_summary(model: PlantModel, K: np.ndarray, L: np.ndarray, dt: flo
         "max_E_error": float(run["E_error"].max()),
         "theta_error": growth(ec.A - L_tilde @ ec.C)[0],
         "gain_norm": float(np.linalg.norm(L_tilde, 2)),
-        "noise_h2": noise_amplification(model, L),
+        "noise_h2": noise_amplification(ec, L_tilde),
     }
 
 
