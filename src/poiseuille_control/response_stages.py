@@ -23,8 +23,8 @@ from .response_studies import (
     response_resolution,
     response_row,
 )
-from .studies import EXCLUDED, OK, STATUS_NAMES, UNSTABLE, Progress, parse_axis_label, power_law
-from .study_stages import _csv, _resolution_datasets, merged_map
+from .studies import EXCLUDED, OK, STATUS_NAMES, UNSTABLE, parse_axis_label, power_law
+from .study_stages import _csv, _resolution_datasets, merged_map, row_chunk_stage
 
 log = logging.getLogger("studies.response")
 
@@ -45,15 +45,9 @@ def response_resolution_stage(output: str, system: str, reynolds: float,
 def response_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
                          beta: str, r: float | None = None,
                          discretisation: str = DISCRETISATIONS[0]) -> None:
-    """One row of a response map: every beta of the axis label ``beta`` at one alpha."""
-    betas = parse_axis_label(beta)
-    point = response_function(system, float(reynolds), int(N), r, discretisation)
-    progress = Progress(len(betas), f"{system} response row alpha = {float(alpha):g}", log)
-    row = response_row(point, float(alpha), betas, progress)
-    write_h5(output, row, {"study": f"{system}-response-row", "system": system,
-                           "reynolds": float(reynolds), "N": int(N), "r": r,
-                           "alpha": float(alpha), "beta_axis": beta,
-                           "discretisation": discretisation})
+    """One row of a response map (H-infinity, H2): a workflow chunk."""
+    row_chunk_stage(output, system, reynolds, N, alpha, beta, r, discretisation,
+                    response_function, response_row, kind="response")
 
 
 def response_map_merge_stage(resolution: str, output: str, csv: str, system: str,

@@ -83,18 +83,28 @@ def resolution_N(path: str) -> int:
     return int(read_h5(path)[0]["N"])
 
 
-def map_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
-                    beta: str, r: float | None = None,
-                    discretisation: str = DISCRETISATIONS[0]) -> None:
-    """One row of a map: every beta of the axis label ``beta`` at one alpha."""
+def row_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
+                    beta: str, r: float | None, discretisation: str, make_point, make_row,
+                    kind: str = "map") -> None:
+    """One row of a map (every beta of the axis label ``beta`` at one alpha) from the point
+    function ``make_point(system, reynolds, N, r, discretisation)`` and the row function
+    ``make_row(point, alpha, betas, progress)``; ``kind`` names the map in the artefact."""
     betas = parse_axis_label(beta)
-    point = point_function(system, float(reynolds), int(N), r, discretisation)
-    progress = Progress(len(betas), f"{system} map row alpha = {float(alpha):g}", log)
-    row = map_row(point, float(alpha), betas, progress)
-    write_h5(output, row, {"study": f"{system}-map-row", "system": system,
+    point = make_point(system, float(reynolds), int(N), r, discretisation)
+    progress = Progress(len(betas), f"{system} {kind} row alpha = {float(alpha):g}", log)
+    row = make_row(point, float(alpha), betas, progress)
+    write_h5(output, row, {"study": f"{system}-{kind}-row", "system": system,
                            "reynolds": float(reynolds), "N": int(N), "r": r,
                            "alpha": float(alpha), "beta_axis": beta,
                            "discretisation": discretisation})
+
+
+def map_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
+                    beta: str, r: float | None = None,
+                    discretisation: str = DISCRETISATIONS[0]) -> None:
+    """One row of a growth or control map (theta): a workflow chunk."""
+    row_chunk_stage(output, system, reynolds, N, alpha, beta, r, discretisation,
+                    point_function, map_row)
 
 
 def merged_map(chunks: Sequence[str], alphas: Sequence[float], betas: Sequence[float],
