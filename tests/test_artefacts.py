@@ -4,11 +4,8 @@ import h5py
 import numpy as np
 import pytest
 
-from poiseuille_control.artefacts import check_output, load_model, read_h5, save_model, write_h5
-from poiseuille_control.energy import energy_matrix
+from poiseuille_control.artefacts import check_output, read_h5, write_h5
 from poiseuille_control.h5store import REMEDY, UnreadableFile
-
-from .conftest import paper_model
 
 
 def test_round_trip_with_provenance(tmp_path):
@@ -38,30 +35,6 @@ def test_existing_artefact_survives_a_failed_rewrite(tmp_path):
     with h5py.File(path) as f:
         np.testing.assert_array_equal(f["x"][()], np.ones(2))
 
-
-def test_model_round_trip(tmp_path):
-    m = paper_model(16)
-    save_model(tmp_path / "m.h5", m)
-    loaded = load_model(tmp_path / "m.h5")
-    np.testing.assert_array_equal(loaded.A, m.A)
-    np.testing.assert_array_equal(loaded.A_internal, m.A_internal)
-    assert loaded.params == m.params
-    data, attrs = read_h5(tmp_path / "m.h5")
-    np.testing.assert_array_equal(data["Q"], energy_matrix(m))
-    assert attrs["beta"] == 2.044 and attrs["N"] == 16
-
-
-def test_model_round_trip_keeps_the_output_definition(tmp_path):
-    from poiseuille_control.model import FlowParameters, build_model
-
-    m = build_model(FlowParameters(0.0, 2.0, 100.0, 12), outputs="both", shear_stress=True)
-    save_model(tmp_path / "m.h5", m)
-    loaded = load_model(tmp_path / "m.h5")
-    assert loaded.outputs == "both" and loaded.shear_stress
-    np.testing.assert_array_equal(loaded.C, m.C)
-
-
-# Regression: a damaged artefact was trusted, then failed deep in h5py naming no file.
 
 def _artefact(tmp_path):
     path = tmp_path / "results" / "N16.h5"

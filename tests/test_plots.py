@@ -95,7 +95,7 @@ def _lqe_sweep(N: int) -> dict:
 
 
 def synthetic(name: str) -> dict:
-    """Inputs of figure ``name`` as pipeline.figure_stage passes them."""
+    """Inputs of figure ``name`` as plots.figure_stage passes them."""
     sweep = {"r": 2.0 ** np.arange(1, 15)}
     table = {
         "fig01": {f"N{N}": {"attrs": {"N": N}, **sweep,

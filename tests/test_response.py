@@ -207,7 +207,7 @@ def test_the_worst_pair_of_the_open_loop_is_streamwise_constant():
     """The H-infinity optimum lies on alpha = 0 (streamwise-constant forcing is the most
     amplified, Jovanovic & Bamieh 2005) and beats every grid point."""
     from poiseuille_control import response_studies as rst
-    from poiseuille_control.studies import axis
+    from poiseuille_control.axes import axis
 
     opt = rst.response_optimum("ol", 1000.0, axis(0.0, 1.0, 3), axis(0.5, 3.0, 3), [16, 20],
                                1e-6)
@@ -219,8 +219,8 @@ def test_the_worst_pair_of_the_open_loop_is_streamwise_constant():
 def test_stages_write_maps_and_frequency_artefacts_that_draw(tmp_path):
     from poiseuille_control import response_stages as stages
     from poiseuille_control.artefacts import read_h5
+    from poiseuille_control.axes import number_label
     from poiseuille_control.plots import FIGURES
-    from poiseuille_control.studies import number_label
 
     alphas, betas = [0.0, 1.0], "0-2x2"
     resolution = tmp_path / "resolution.h5"

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from threadpoolctl import threadpool_limits
 
+from poiseuille_control import axes as ax
 from poiseuille_control import studies as st
 from poiseuille_control import study_stages as stages
 from poiseuille_control.artefacts import read_h5, write_h5
@@ -26,27 +27,6 @@ from poiseuille_control.synthesis import lqr, solve_care
 def one_blas_thread():
     with threadpool_limits(1):
         yield
-
-
-# --- grids and chunk keys -------------------------------------------------------------
-
-def test_axis_labels_round_trip_and_refined_grids_reuse_values():
-    assert st.axis_label(0, 4, 32) == "0-4x32"
-    np.testing.assert_array_equal(st.parse_axis_label("0-4x32"), st.axis(0.0, 4.0, 32))
-    np.testing.assert_array_equal(st.parse_axis_label("1e-05-2.5x3"), st.axis(1e-5, 2.5, 3))
-    coarse = {st.number_label(a) for a in st.axis(0.0, 2.0, 33)}
-    fine = {st.number_label(a) for a in st.axis(0.0, 2.0, 65)}
-    assert coarse < fine  # every chunk of the coarse map is a chunk of the refined one
-    with pytest.raises(ValueError, match="bad axis label"):
-        st.parse_axis_label("0:4:32")
-
-
-def test_probe_points_cover_the_box_without_the_origin():
-    probes = st.probe_points(st.axis(0, 2, 5), st.axis(0, 4, 5), [(0.0, 2.044), (3.0, 1.0)])
-    assert (0.0, 0.0) not in probes
-    assert {(2.0, 4.0), (0.0, 4.0), (2.0, 0.0), (1.0, 2.0), (0.0, 2.044)} <= set(probes)
-    assert (3.0, 1.0) not in probes  # outside the grid's box
-    assert len(probes) == len(set(probes)) == 9
 
 
 # --- single points and maps -----------------------------------------------------------
@@ -93,12 +73,12 @@ def test_unstable_points_are_kept_with_their_growth_rate():
 
 
 def test_chunked_map_merges_to_the_unchunked_one(tmp_path):
-    alphas, betas = st.axis(0.0, 2.0, 3), st.axis(0.0, 4.0, 3)
+    alphas, betas = ax.axis(0.0, 2.0, 3), ax.axis(0.0, 4.0, 3)
     whole = st.compute_map(st.point_function("ol", 2000.0, 16), alphas, betas)
-    label = st.axis_label(0.0, 4.0, 3)
+    label = ax.axis_label(0.0, 4.0, 3)
     chunks = []
     for a in alphas[::-1]:  # any order
-        path = tmp_path / f"alpha{st.number_label(a)}.h5"
+        path = tmp_path / f"alpha{ax.number_label(a)}.h5"
         stages.map_chunk_stage(str(path), "ol", 2000.0, 16, float(a), label)
         chunks.append(str(path))
     merged = stages.merged_map(chunks, alphas, betas)
@@ -159,7 +139,7 @@ def test_refinement_starts_from_every_large_grid_peak():
     def point(a, b):
         return st.PointResult(theta(a, b), 1.0, -1.0, st.OK)
 
-    grid = st.compute_map(point, st.axis(0.0, 2.0, 9), st.axis(0.0, 4.0, 9))
+    grid = st.compute_map(point, ax.axis(0.0, 2.0, 9), ax.axis(0.0, 4.0, 9))
     peaks = st.grid_peaks(grid)
     assert peaks[:2] == [(1.5, 1.0), (0.25, 3.0)]
     single = st.refine_optimum(point, peaks[0])
@@ -173,7 +153,7 @@ def test_refinement_starts_from_every_large_grid_peak():
 def _alpha0_optimum(R: float):
     # streamwise-constant waves (alpha = 0): beta alone is optimised
     point = st.point_function("ol", R, 24)
-    return st.optimum(point, [0.0], st.axis(0.0, 4.0, 5), bounds=((0.0, 0.0), (0.0, None)))
+    return st.optimum(point, [0.0], ax.axis(0.0, 4.0, 5), bounds=((0.0, 0.0), (0.0, None)))
 
 
 @pytest.mark.slow
@@ -192,7 +172,7 @@ def test_open_loop_optimum_scales_as_R_squared_and_t_max_as_R():
 
 def test_converged_optimum_checks_theta_at_the_next_N():
     candidates, tolerance = [16, 20, 24, 32], 1e-6
-    sp = st.converged_optimum("ol", 1000.0, [0.0], st.axis(0.0, 4.0, 3), candidates,
+    sp = st.converged_optimum("ol", 1000.0, [0.0], ax.axis(0.0, 4.0, 3), candidates,
                               tolerance)
     # N is the first candidate whose optimum agrees with the next candidate's to the tolerance
     k = candidates.index(sp.N)

@@ -14,7 +14,6 @@ import os
 import subprocess
 from collections.abc import Mapping
 from contextlib import contextmanager
-from dataclasses import asdict
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
@@ -23,9 +22,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__
-from .energy import energy_matrix
 from .h5store import UnreadableFile, read_sealed, sealed_h5
-from .model import FlowParameters, PlantModel
 
 LIBRARIES = ("numpy", "scipy", "h5py", "control", "slycot", "matplotlib", "snakemake")
 
@@ -123,41 +120,3 @@ def check_output(path: str | os.PathLike) -> None:
         read_sealed(path)
     elif Path(path).stat().st_size == 0:
         raise UnreadableFile(path, "was written empty")
-
-
-MODEL_ARRAYS = ("A", "B", "C", "A_internal", "B_internal", "C_internal", "to_paper")
-
-
-def save_model(path: str | os.PathLike, model, extra_params: Mapping[str, Any] | None = None):
-    """Model artefact: A, B, C, Q, T_cp (paper states), the internal basis and the points."""
-    datasets = {name: getattr(model, name) for name in MODEL_ARRAYS}
-    datasets |= {
-        "Q": energy_matrix(model),
-        "T_cp": model.collocation_transform,
-        "orr_sommerfeld_points": model.orr_sommerfeld_points,
-        "squire_points": model.squire_points,
-        "collocation_points_v": model.collocation_points["v"],
-        "collocation_points_eta": model.collocation_points["eta"],
-    }
-    params = asdict(model.params) | {"outputs": model.outputs,
-                                     "shear_stress": bool(model.shear_stress),
-                                     "discretisation": model.discretisation}
-    params |= dict(extra_params or {})
-    write_h5(path, datasets, params)
-
-
-def load_model(path: str | os.PathLike):
-    """Rebuild the :class:`~poiseuille_control.model.PlantModel` stored by :func:`save_model`."""
-    data, attrs = read_h5(path)
-    params = FlowParameters(
-        float(attrs["alpha"]), float(attrs["beta"]), float(attrs["reynolds"]), int(attrs["N"])
-    )
-    return PlantModel(
-        params=params,
-        **{name: data[name] for name in MODEL_ARRAYS},
-        orr_sommerfeld_points=data["orr_sommerfeld_points"],
-        squire_points=data["squire_points"],
-        outputs=str(attrs["outputs"]),
-        shear_stress=bool(attrs.get("shear_stress", False)),
-        discretisation=str(attrs["discretisation"]),
-    )

@@ -209,7 +209,8 @@ def _add_optimal_parser(sub) -> None:
 
 
 def _optimal(args: argparse.Namespace) -> dict:
-    from .studies import axis, optimum, point_function
+    from .axes import axis
+    from .studies import optimum, point_function
 
     point = point_function(args.system, args.reynolds, args.N, args.r, args.discretisation)
     best = optimum(point, axis(0.0, args.alpha_max, args.grid),

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .artefacts import load_model, read_h5, write_h5
+from .artefacts import read_h5, write_h5
 from .atomic import write_text
 from .bounds import closed_loop_bound
 from .cfd_tables import group_runs, production_uncertainty, run_values, window_field
@@ -35,6 +35,7 @@ from .min_growth import (
     unavoidable_rate,
 )
 from .model import FlowParameters, PlantModel, build_model
+from .model_store import load_model
 from .response import EnergySystem, h2_norm
 from .synthesis import lqr
 from .tables import to_csv

@@ -7,20 +7,16 @@ function is usable on its own (and tested) without Snakemake.
 from __future__ import annotations
 
 import json
-import logging
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from .artefacts import load_model, provenance, read_h5, save_model, write_h5
+from .artefacts import read_h5, write_h5
 from .atomic import write_text
 from .bounds import FlowBound, closed_loop_bound, diachronic_bound, open_loop_bound
-from .cfd import make_grid, run_simulation
-from .cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
 from .cfd_tables import convergence_rows, table3_notes, table3_rows, write_convergence_table
 from .energy import energy_factor, reference_energy
-from .h5store import MARK
 from .linsim import (
     peak,
     simulate_estimator,
@@ -29,6 +25,7 @@ from .linsim import (
     transpired_summary,
 )
 from .model import DISCRETISATIONS, FlowParameters, build_model
+from .model_store import load_model, save_model
 from .modes import modal_analysis
 from .readings import reading_rows, readings_markdown
 from .synthesis import lqe, lqr
@@ -216,17 +213,6 @@ def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: fl
         rows, "Table 2 estimator entries under each reading (linear simulation)"))
 
 
-def figure_stage(figure: str, output_png: str, output_pdf: str, **inputs: str) -> None:
-    """Load the named input artefacts and draw one figure (plots.FIGURES[figure])."""
-    from .plots import FIGURES  # matplotlib only in the figure jobs: it costs every job 0.3 s
-
-    data = {}
-    for name, path in inputs.items():
-        datasets, attrs = read_h5(path)
-        data[name] = datasets | {"attrs": attrs}
-    FIGURES[figure](data, Path(output_png).with_suffix(""))
-
-
 def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
                 lqr_path: str | None = None) -> None:
     """Modal analysis of figures 3-7: OL, or LQR with ``lqr_path``, from its X_worst."""
@@ -238,55 +224,6 @@ def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
     data = modal_analysis(model, K, n_modes=int(n_modes), bound=bound)
     system = data.pop("system")
     write_h5(output, data, {"system": system, "N": model.params.N})
-
-
-# CFD systems and the loop each closes: the paper's three, and the min-growth state feedback
-# and compensator (their gains in one artefact with K_complex and L_complex).
-CFD_LOOPS = {"ol": "estimator", "lqr": "state-feedback", "lqg": "output-feedback",
-             "mingrowth": "state-feedback", "mingrowth_of": "output-feedback"}
-
-
-def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str,
-              system: str, multiple: float, grid: dict, dt: float, t_end: float,
-              sample_every: int, checkpoint_every: int, blowup_energy: float,
-              lqr_path: str | None = None, lqe_path: str | None = None) -> None:
-    """One non-linear run (section 6.7): X_worst of ``bound_path`` at E(0) = multiple * E_0.
-
-    ``system`` is 'ol' (open loop, LQE observing), 'lqr', 'lqg' or a min-growth loop
-    (CFD_LOOPS).  E_0 comes from the
-    open-loop bound artefact ``reference_path``.  Resumes from its checkpoint if one exists.
-    """
-    model = load_model(model_path)
-    x0 = read_h5(bound_path)[0]["x_worst"]
-    E0 = float(read_h5(reference_path)[0]["E0"])
-    mesh = make_grid(int(grid["ny"]), int(grid["nz"]), model.params.beta,
-                     stretching=float(grid["stretching"]))
-    fields, scale = initial_fields(model, x0, mesh, float(multiple) * E0)
-    wall0 = scale * x0[model.layout.wall]
-    K = read_h5(lqr_path)[0]["K_complex"] if lqr_path else None
-    L = read_h5(lqe_path)[0]["L_complex"] if lqe_path else None
-    loop = CFD_LOOPS.get(system)
-    if loop == "state-feedback":
-        controller = StateFeedback(model, mesh, K, dt, wall0)
-    elif loop is not None:
-        controller = EstimatorFeedback(model, mesh, L, dt, wall0,
-                                       K if loop == "output-feedback" else None)
-    else:
-        raise ValueError(f"system must be one of {tuple(CFD_LOOPS)}, got {system!r}")
-    # The run checkpoints beside the artefact and writes it atomically, so a killed job
-    # resumes and leaves no partial artefact.  The checkpoint is only resumed by the same run:
-    # same inputs (their seals), system and code, besides what run_simulation sees itself.
-    inputs = [p for p in (model_path, bound_path, reference_path, lqr_path, lqe_path) if p]
-    identity = {"system": system, "code": provenance(),
-                "inputs": [read_h5(path)[1][MARK] for path in inputs]}
-    run_simulation(
-        fields, mesh, model.params.reynolds, dt, t_end, output, controller=controller,
-        sample_every=int(sample_every), checkpoint_every=int(checkpoint_every),
-        blowup_energy=float(blowup_energy), logger=logging.getLogger(f"cfd.{system}"),
-        attrs=provenance() | {"system": system, "E0_multiple": float(multiple), "E0": E0,
-                              "N": model.params.N},
-        identity=identity,
-    )
 
 
 def table3_stage(published: str, csv_path: str, md_path: str, window: float,

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .artefacts import read_h5, write_h5
+from .axes import parse_axis_label
 from .model import DISCRETISATIONS, FlowParameters, build_model
 from .response_studies import (
     RESPONSE_FIELDS,
@@ -23,7 +24,7 @@ from .response_studies import (
     response_resolution,
     response_row,
 )
-from .studies import EXCLUDED, OK, STATUS_NAMES, UNSTABLE, parse_axis_label, power_law
+from .studies import EXCLUDED, OK, STATUS_NAMES, UNSTABLE, power_law
 from .study_stages import _csv, _resolution_datasets, merged_map, row_chunk_stage
 
 log = logging.getLogger("studies.response")

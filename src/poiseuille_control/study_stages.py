@@ -17,6 +17,7 @@ import numpy as np
 
 from .artefacts import read_h5, write_h5
 from .atomic import write_text
+from .axes import parse_axis_label
 from .bounds import closed_loop_bound
 from .model import DISCRETISATIONS, FlowParameters, build_model
 from .robustness import (
@@ -43,7 +44,6 @@ from .studies import (
     map_resolution,
     map_row,
     merge_rows,
-    parse_axis_label,
     point_function,
     power_law,
     refine_from_grid,
@@ -76,11 +76,6 @@ def map_resolution_stage(output: str, system: str, reynolds: float,
     write_h5(output, _resolution_datasets(res, "") | {"probes": np.array(probes)},
              {"study": f"{system}-map-resolution", "system": system,
               "reynolds": float(reynolds), "r": r, "discretisation": discretisation})
-
-
-def resolution_N(path: str) -> int:
-    """The N a resolution artefact chose."""
-    return int(read_h5(path)[0]["N"])
 
 
 def row_chunk_stage(output: str, system: str, reynolds: float, N: int, alpha: float,
@@ -358,11 +353,3 @@ def robustness_merge_stage(design: str, resolution: str, output: str, csv: str,
     _csv(csv, ["reynolds", *ROBUSTNESS_FIELDS],
          [[R[i]] + [fields[k][i] for k in ROBUSTNESS_FIELDS] for i in range(len(R))])
     log.info("stable ranges of R: %s", ranges)
-
-
-def study_figure_stage(figure: str, output_png: str, output_pdf: str, N=None,
-                       resolution: str | None = None, **inputs: str) -> None:
-    """Draw a study figure from its artefacts (``N`` and ``resolution`` feed the caption)."""
-    from .pipeline import figure_stage
-
-    figure_stage(figure, output_png, output_pdf, **inputs)

@@ -2,7 +2,7 @@
 
 
 CFD_RUN_PARAMS = dict(
-    stage="cfd_stage",
+    stage="cfd_stages.cfd_stage",
     dt=CFD["dt"],
     t_end=CFD["t_end"],
     sample_every=CFD["sample_every"],

@@ -67,7 +67,7 @@ for _name in FIGURES:
         group:
             figure_group(_name)
         params:
-            stage="figure_stage",
+            stage="plots.figure_stage",
             figure=_name,
         script:
             "../scripts/stage.py"

@@ -218,7 +218,7 @@ for _name, (_stem, _inputs) in MG_FIGURES.items():
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
-            stage="pipeline.figure_stage",
+            stage="plots.figure_stage",
             figure=_name,
         script:
             "../scripts/stage.py"

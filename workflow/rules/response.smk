@@ -205,7 +205,7 @@ for _name, (_stem, _inputs, _resolution) in RESPONSE_FIGURES.items():
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
-            stage="study_stages.study_figure_stage",
+            stage="plots.figure_stage",
             figure=_name,
             N=caption_N,
         script:

@@ -286,7 +286,7 @@ for _name, (_inputs, _resolution) in STUDY_FIGURE_INPUTS.items():
         log:
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
-            stage="study_stages.study_figure_stage",
+            stage="plots.figure_stage",
             figure=_name,
             N=caption_N,
         script:

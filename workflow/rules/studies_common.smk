@@ -1,8 +1,8 @@
 # Constants and helpers of the study rules (workflow/rules/studies.smk).
 import os
 
-from poiseuille_control.studies import axis, axis_label, number_label, probe_points
-from poiseuille_control.study_stages import resolution_N
+from poiseuille_control.artefacts import read_h5
+from poiseuille_control.axes import axis, axis_label, number_label, probe_points
 
 STUDIES = config["studies"]
 SR = f"{RESULTS}/studies"
@@ -55,6 +55,11 @@ STUDY_WILDCARDS = {
     "alpha_axis": rf"{NUMBER}x\d+",
     "r": NUMBER,
 }
+
+
+def resolution_N(path):
+    """The N a resolution artefact chose."""
+    return int(read_h5(path)[0]["N"])
 
 
 def system_and_r(label):

@@ -7,37 +7,32 @@ functions with the spectral (Chebyshev) model used for controller synthesis, so 
 independent check of the linear results.
 """
 
-from .fields import (
-    Fields,
-    divergence,
-    fields_from_profiles,
-    fourier_profiles,
-    kinetic_energy,
-    mode_energy,
-    project,
-    sample_profiles,
-    wall_shear,
-)
-from .grid import Grid, make_grid
-from .poisson import PoissonSolver
-from .run import Controller, RunResult, run_simulation
-from .solver import ChannelSolver
+from importlib import import_module
 
-__all__ = [
-    "ChannelSolver",
-    "Controller",
-    "Fields",
-    "Grid",
-    "PoissonSolver",
-    "RunResult",
-    "divergence",
-    "fields_from_profiles",
-    "fourier_profiles",
-    "kinetic_energy",
-    "make_grid",
-    "mode_energy",
-    "project",
-    "run_simulation",
-    "sample_profiles",
-    "wall_shear",
-]
+# Each name from the submodule that defines it, on first use: a reader of one submodule (the
+# figures read the growth criterion of .stability) does not import the solver and its FFTs.
+_HOMES = {
+    "ChannelSolver": "solver",
+    "Controller": "run",
+    "Fields": "fields",
+    "Grid": "grid",
+    "PoissonSolver": "poisson",
+    "RunResult": "run",
+    "divergence": "fields",
+    "fields_from_profiles": "fields",
+    "fourier_profiles": "fields",
+    "kinetic_energy": "fields",
+    "make_grid": "grid",
+    "mode_energy": "fields",
+    "project": "fields",
+    "run_simulation": "run",
+    "sample_profiles": "fields",
+    "wall_shear": "fields",
+}
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name not in _HOMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{_HOMES[name]}", __name__), name)

@@ -1,0 +1,59 @@
+"""Axes of the studies' grids and the text labels that key their chunk artefacts.
+
+Light on purpose (numpy only): the workflow's rule files read these while Snakemake builds
+its DAG, once per invocation.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+LABEL_DIGITS = 10
+
+
+def axis(start: float, stop: float, num: int) -> NDArray[np.float64]:
+    """num equally spaced values from start to stop, rounded to LABEL_DIGITS significant
+    digits so that a value means the same chunk whichever grid it came from."""
+    if num < 1 or (num > 1 and not stop > start):
+        raise ValueError(f"need num >= 1 and stop > start, got {start}, {stop}, {num}")
+    values = np.linspace(start, stop, int(num))
+    return np.array([float(number_label(v)) for v in values])
+
+
+def number_label(x: float) -> str:
+    """Shortest text for ``x`` to LABEL_DIGITS significant digits ('0.25', '5000', '1e-05')."""
+    return f"{float(x):.{LABEL_DIGITS}g}"
+
+
+def axis_label(start: float, stop: float, num: int) -> str:
+    """'0-4x32' for 32 points from 0 to 4."""
+    return f"{number_label(start)}-{number_label(stop)}x{int(num)}"
+
+
+_NUMBER = r"-?\d+(?:\.\d*)?(?:e[+-]?\d+)?"
+_AXIS_LABEL = re.compile(rf"^({_NUMBER})-({_NUMBER})x(\d+)$")
+
+
+def parse_axis_label(label: str) -> NDArray[np.float64]:
+    """The values of an :func:`axis_label`."""
+    match = _AXIS_LABEL.match(label)
+    if match is None:
+        raise ValueError(f"bad axis label {label!r} (want START-STOPxNUM, e.g. 0-4x32)")
+    return axis(float(match[1]), float(match[2]), int(match[3]))
+
+
+
+def probe_points(alphas: Sequence[float], betas: Sequence[float],
+                 extra: Sequence[tuple[float, float]] = ()) -> list[tuple[float, float]]:
+    """Corners, edge midpoints and centre of the grid's box (and ``extra`` points inside it),
+    alpha = beta = 0 left out: where resolution needs are largest (large k) and smallest."""
+    a_lo, a_hi, b_lo, b_hi = min(alphas), max(alphas), min(betas), max(betas)
+    a_mid, b_mid = 0.5 * (a_lo + a_hi), 0.5 * (b_lo + b_hi)
+    points = [(a, b) for a in (a_lo, a_mid, a_hi) for b in (b_lo, b_mid, b_hi)]
+    points += [(a, b) for a, b in extra if a_lo <= a <= a_hi and b_lo <= b <= b_hi]
+    unique = list(dict.fromkeys((float(a), float(b)) for a, b in points))
+    return [(a, b) for a, b in unique if not (a == 0 and b == 0)]
