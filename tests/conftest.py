@@ -33,9 +33,12 @@ def paper_model(N: int, outputs: str = "streamwise", discretisation: str = DISCR
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(config, items):
     """Under pytest-xdist (`make test`: --dist loadgroup), the tests that share a module-scoped
-    fixture (a workflow run, a model at large N) stay on one worker, so it is built once."""
+    fixture (a workflow run, a model at large N) stay on one worker, so it is built once.
+    The workflow runs go first: started last, the longest of them would run alone at the end
+    while the other core idles."""
     for item in items:
         fixtures = getattr(item, "_fixtureinfo", None)
         defs = fixtures.name2fixturedefs.values() if fixtures else ()
         if any(d[-1].scope == "module" for d in defs if d):
             item.add_marker(pytest.mark.xdist_group(item.module.__name__))
+    items.sort(key=lambda item: item.get_closest_marker("e2e") is None)  # stable: e2e first
