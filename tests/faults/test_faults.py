@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 import yaml
 
-from poiseuille_control.artefacts import read_h5
+from poiseuille_control.artefacts import read_h5, write_h5
 from poiseuille_control.h5store import MARK
 
 from ..test_workflow import SNAKEMAKE, copy_workflow
@@ -254,6 +254,26 @@ def test_damaged_artefact_is_refused_in_one_line_and_its_remedy_repairs_it(
     follow(work, line)
     succeeded(run(work, target))
     for artefact in (damaged, target):
+        assert seal(work, artefact) == seal(clean, artefact)
+
+
+def test_an_artefact_sealed_without_a_dataset_is_refused_and_forcerun_rebuilds_it(clean,
+                                                                                  tmp_path):
+    """Made by another version: sealed, so the verify pass passes it, but it lacks a dataset
+    a stage now reads; the refusal names the file and `--forcerun` it, which rebuilds it."""
+    work = copy_of(clean, tmp_path, keep=None)
+    data, attrs = read_h5(work / LQR)
+    stat = (work / LQR).stat()
+    write_h5(work / LQR, {k: v for k, v in data.items() if k != "K_complex"}, attrs)
+    os.utime(work / LQR, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert verify(work).returncode == 0
+    (work / LQR_BOUND).unlink()  # so that a stage reads it
+    line = refusal(work, run(work, LQR_BOUND))
+    assert f"{LQR} has no dataset 'K_complex'" in line
+    flag = line.split("`")[1]
+    assert flag == f"--forcerun {LQR}"
+    succeeded(run(work, LQR_BOUND, *flag.split()))
+    for artefact in (LQR, LQR_BOUND):
         assert seal(work, artefact) == seal(clean, artefact)
 
 
