@@ -40,6 +40,9 @@ $(STAMP): environment.lock pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --require-hashes -r environment.lock
 	$(BIN)/python -m pip install --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@# bytecode once, so that the workflow's jobs (each a new interpreter) do not compile the
+	@# package again when PYTHONDONTWRITEBYTECODE is set; an edited module just recompiles
+	$(BIN)/python -m compileall -q src
 	$(BIN)/python -c "import slycot, control, poiseuille_control; print('control', control.__version__)"
 	touch $@
 
