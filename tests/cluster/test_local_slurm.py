@@ -14,6 +14,8 @@ import pytest
 SCRIPT = Path(__file__).with_name("run-local-slurm.sh")
 WANTED = os.environ.get("CI") == "true" or os.environ.get("POISEUILLE_SLURM_TEST") == "1"
 
+pytestmark = pytest.mark.e2e  # a workflow run: starts first under xdist, not in `make test-fast`
+
 
 @pytest.mark.skipif(not WANTED, reason="set POISEUILLE_SLURM_TEST=1 (CI sets CI=true)")
 @pytest.mark.skipif(os.geteuid() != 0 or not shutil.which("apt-get"),
