@@ -126,22 +126,33 @@ def synthetic(name: str) -> dict:
     return table[name]
 
 
-@pytest.fixture
-def drawn(monkeypatch, tmp_path):
-    """draw(name) -> the matplotlib figure of ``name``, drawn (text laid out), not closed."""
-    captured = []
+@pytest.fixture(scope="session")
+def drawn(tmp_path_factory):
+    """draw(name) -> the matplotlib figure of ``name``, drawn (text laid out).
 
-    def keep(fig, stem):
-        common.layout(fig)  # what save() does before writing
-        fig.canvas.draw()  # lays out ticks and parses every mathtext string
-        captured.append(fig)
-
-    for module in (bounds, cfd, linsim, modes):  # the figures look save up when they run
-        monkeypatch.setattr(module, "save", keep)
+    Each figure is drawn once per session and shared by the tests that inspect it (none
+    changes it); it is closed in pyplot at once, so no more than one is open at a time, and
+    stays readable (its Agg canvas keeps a renderer for window extents).
+    """
+    figures: dict[str, plt.Figure] = {}
+    out = tmp_path_factory.mktemp("drawn")
 
     def draw(name):
-        FIGURES[name](synthetic(name), tmp_path / name)
-        return captured[-1]
+        if name not in figures:
+            captured = []
+
+            def keep(fig, stem):
+                common.layout(fig)  # what save() does before writing
+                fig.canvas.draw()  # lays out ticks and parses every mathtext string
+                plt.close(fig)
+                captured.append(fig)
+
+            with pytest.MonkeyPatch.context() as patch:
+                for module in (bounds, cfd, linsim, modes):  # figures look save up when run
+                    patch.setattr(module, "save", keep)
+                FIGURES[name](synthetic(name), out / name)
+            figures[name] = captured[-1]
+        return figures[name]
 
     yield draw
     plt.close("all")
