@@ -69,12 +69,18 @@ def test_open_loop_bound_converges_in_N(case):
 @pytest.mark.parametrize("case", CASES)
 def test_lqr_bound_converges_in_N(case):
     """The convergence criterion for the default model (docs/model.md): theta_LQR and t_max
-    to 1e-6 between N = 60, 100 and 150 on the whole test set (measured <= 2.5e-8).  The
-    strong no-slip models miss it at alpha != 0 (2e-4 at (1, 0, 1000), below)."""
+    to 1e-6 between N = 60, 100 and 150 on the whole test set (measured <= 2.5e-8 with the
+    default solvers, <= 5e-8 with the gains below).  The strong no-slip models miss it at
+    alpha != 0 (2e-4 at (1, 0, 1000), below).
+
+    The claim is about the model, not the Riccati solver: the gains come from the studies'
+    ``fallback=True`` path (Hamiltonian Schur + one Newton step, a sixth of the default's
+    time at N = 150), which passes the same 1e-9 residual check or falls back to the
+    default solvers (tests/test_studies.py compares the two gains)."""
     bounds = []
     for N in (60, 100, 150):
         model = build_model(FlowParameters(*case, N))
-        bounds.append(closed_loop_bound(model, lqr(model, 128.0).K_complex))
+        bounds.append(closed_loop_bound(model, lqr(model, 128.0, fallback=True).K_complex))
     np.testing.assert_allclose([b.theta for b in bounds], bounds[-1].theta, rtol=1e-6)
     np.testing.assert_allclose([b.t_max for b in bounds], bounds[-1].t_max, rtol=1e-6)
 
