@@ -9,6 +9,10 @@ N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 4
 output goes away (``... | head``) the command stops with one line and status 141, as a
 shell reports a tool killed by SIGPIPE; any other output failure (full disk, closed stdout)
 is one line and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
+
+Each command imports the numerics it uses when it runs (SciPy's optimisers, the Riccati
+solvers, the min-growth and response modules are not needed to parse arguments or to
+report a bad one), so a command starts in about half the time of importing them all.
 """
 
 from __future__ import annotations
@@ -18,17 +22,15 @@ import json
 import math
 import sys
 from collections.abc import Sequence
-
-import numpy as np
-from threadpoolctl import threadpool_limits
+from typing import TYPE_CHECKING
 
 from . import verify
-from .bounds import closed_loop_bound, open_loop_bound
-from .convergence import refinement_study
+from .bases import DISCRETISATIONS
 from .min_growth import DEFAULT_ORDER
-from .model import DISCRETISATIONS, FlowParameters, PlantModel, build_model
-from .synthesis import lqr
 from .terminal import OneLineErrorParser, emit
+
+if TYPE_CHECKING:
+    from .model import PlantModel
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
 
@@ -114,15 +116,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _model(args: argparse.Namespace, N: int | None = None) -> PlantModel:
     """The model of the command's flow arguments, at degree ``N`` (default ``--N``)."""
+    from .model import FlowParameters, build_model
+
     params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N if N is None else N)
     return build_model(params, discretisation=args.discretisation)
 
 
 def _bound_at(args: argparse.Namespace, N: int) -> tuple[float, float]:
+    from .bounds import closed_loop_bound, open_loop_bound
+
     model = _model(args, N)
     if args.system == "ol":
         result = open_loop_bound(model)
     else:
+        from .synthesis import lqr
+
         result = closed_loop_bound(model, lqr(model, args.r).K_complex)
     return result.theta, result.t_max
 
@@ -135,13 +143,15 @@ def study_degrees(N: int) -> tuple[int, int, int]:
 
 
 def _bound(args: argparse.Namespace) -> dict:
+    degrees = study_degrees(args.N) if args.N_study else None  # refused before any numerics
     theta, t_max = _bound_at(args, args.N)
     out = {"system": args.system, "theta": theta, "t_max": t_max}
-    if args.N_study:
+    if degrees is not None:
+        from .convergence import refinement_study
+
         # the given N is the finest member, so the study estimates the error of its result
         # (slow algebraic convergence in N shows up here: theta_LQR at alpha != 0 with
         # discretisation galerkin, docs/model.md)
-        degrees = study_degrees(args.N)
         members = [(theta, t_max)] + [_bound_at(args, N) for N in degrees[1:]]
         h = [1.0 / N for N in degrees]
         out["N_study"] = {"N": list(degrees)}
@@ -154,6 +164,8 @@ def _bound(args: argparse.Namespace) -> dict:
 
 
 def _eigs(args: argparse.Namespace) -> dict:
+    import numpy as np
+
     model = _model(args)
     eig = np.linalg.eigvals(model.bound_system()[0])
     eig = eig[np.argsort(-eig.real, kind="stable")]
@@ -243,7 +255,8 @@ def _add_min_growth_parser(sub) -> None:
 
 def _min_growth(args: argparse.Namespace) -> dict:
     from .min_growth import min_growth_estimator, min_growth_feedback
-    from .synthesis import lqe
+    from .model import FlowParameters, build_model
+    from .synthesis import lqe, lqr
 
     params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
     model = build_model(params, "both", shear_stress=True, discretisation=args.discretisation)
@@ -299,6 +312,7 @@ def _add_response_parser(sub) -> None:
 
 
 def _response(args: argparse.Namespace) -> dict:
+    from .model import FlowParameters, build_model
     from .response import loop_response
 
     params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
@@ -314,6 +328,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "verify":
         return verify.run(parser.prog, args)
+    from threadpoolctl import threadpool_limits
+
     try:
         with threadpool_limits(1):
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
