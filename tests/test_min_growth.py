@@ -70,14 +70,16 @@ def test_modal_gradient_matches_expm_frechet_and_finite_differences():
     assert (plus - minus) / 2 == pytest.approx(np.real(np.vdot(grad, dK)), rel=1e-4)
 
 
-def test_refinement_equalises_the_peaks_of_epsilon():
+def test_refinement_equalises_the_peaks_of_epsilon(lq_design):
     """At the min-growth optimum theta is a minimax: two or more local maxima of epsilon(t)
-    are equal (where BFGS would stall)."""
-    model, regulator, ec = flow_case()
-    K = ec.gain_from_paper(regulator.K_complex)
-    refined = mg.refine_gain(ec.A, ec.B, K, mg.reduction_basis(ec.A - ec.B @ K, ec.B, 6))
-    peaks = sorted(eps for _, eps in mg.local_peaks(ec.A - ec.B @ refined.K))
-    assert refined.theta < refined.theta_start
+    are equal (where BFGS would stall).  The refinement is the design's (refine_gain from
+    the LQ gain in the order-6 reduction basis of A - B K_lq), computed once for both tests."""
+    _, _, ec = flow_case()
+    design = lq_design
+    assert design.start == "lq" and design.refined["lq"] == design.theta
+    K = ec.gain_from_paper(design.gain)
+    peaks = sorted(eps for _, eps in mg.local_peaks(ec.A - ec.B @ K))
+    assert design.theta < design.theta_lq  # the refinement's theta_start is theta_LQ
     assert len(peaks) >= 2 and peaks[-2] == pytest.approx(peaks[-1], rel=1e-3)
 
 
@@ -133,9 +135,16 @@ def test_flow_unavoidable_rate_exceeds_the_open_loop_abscissa_and_random_gains()
         assert 2 * mg.numerical_abscissa(ec.A - ec.B @ K) >= floor * (1 - 1e-9)
 
 
-def test_min_growth_feedback_beats_lqr_on_the_paper_case():
+@pytest.fixture(scope="module")
+def lq_design() -> mg.GrowthDesign:
+    """The min-growth feedback of flow_case refined from its LQR gain only (order 6)."""
     model, regulator, _ = flow_case()
-    design = mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("lq",))
+    return mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("lq",))
+
+
+def test_min_growth_feedback_beats_lqr_on_the_paper_case(lq_design):
+    model, regulator, _ = flow_case()
+    design = lq_design
     # the design's theta is the paper's bound of A - B K for its paper-state gain
     assert design.theta == pytest.approx(closed_loop_bound(model, design.gain).theta, rel=1e-7)
     assert design.theta < design.theta_lq * 0.97
