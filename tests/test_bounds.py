@@ -23,7 +23,8 @@ def brute_force(A, Q, times):
     """sigma_max^2 of Q^1/2 expm(A t) Q^-1/2 (eq. 27) on a dense grid."""
     L = sla.cholesky(Q, lower=False)
     Li = np.linalg.inv(L)
-    return np.array([np.linalg.norm(L @ sla.expm(A * t) @ Li, 2) ** 2 for t in times])
+    Phi = L @ sla.expm(A * np.asarray(times)[:, None, None]) @ Li  # expm of every A t at once
+    return np.linalg.norm(Phi, 2, axis=(1, 2)) ** 2
 
 
 def random_spd(n, rng):
@@ -165,8 +166,8 @@ def test_bound_over_an_initial_subspace_is_the_brute_force_maximum(method):
     L = sla.cholesky(Q, lower=False)
     U, _ = np.linalg.qr(L @ P)  # orthonormal energy basis of the subspace
     times = np.linspace(0, 12, 6001)
-    eps = np.array([np.linalg.norm(L @ sla.expm(A * t) @ np.linalg.solve(L, U), 2) ** 2
-                    for t in times])
+    Phi = L @ sla.expm(A * times[:, None, None]) @ np.linalg.solve(L, U)  # every t at once
+    eps = np.linalg.norm(Phi, 2, axis=(1, 2)) ** 2
     assert part.theta == pytest.approx(eps.max(), rel=1e-6)
     assert part.theta <= full.search().theta * (1 + 1e-12)
     # the worst initial state lies in the subspace and attains theta
