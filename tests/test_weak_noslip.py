@@ -62,10 +62,14 @@ def test_weak_input_response_is_the_potential_flow(alpha, beta):
 
 
 def test_weak_lqr_at_the_papers_point_is_the_strong_one_converged():
+    """A claim about the models: the strong gain at N = 100 comes from the studies'
+    ``fallback=True`` Riccati path (Newton; the same 1e-9 residual check, a fifth of the
+    default's time), whose gains are the default's (tests/test_studies.py)."""
     m = weak((0.0, 2.044, 5000.0), 40)
     theta = closed_loop_bound(m, lqr(m, 128.0).K_complex).theta
     m = strong((0.0, 2.044, 5000.0), 100)
-    assert theta == pytest.approx(closed_loop_bound(m, lqr(m, 128.0).K_complex).theta, rel=1e-6)
+    K = lqr(m, 128.0, fallback=True).K_complex
+    assert theta == pytest.approx(closed_loop_bound(m, K).theta, rel=1e-6)
 
 
 def test_weak_states_carry_the_wall_velocity_and_the_estimator_designs():
