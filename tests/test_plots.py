@@ -127,30 +127,33 @@ def synthetic(name: str) -> dict:
 
 
 @pytest.fixture(scope="session")
-def drawn(tmp_path_factory):
-    """draw(name) -> the matplotlib figure of ``name``, drawn (text laid out).
+def figure_dir(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("figures")
 
-    Each figure is drawn once per session and shared by the tests that inspect it (none
-    changes it); it is closed in pyplot at once, so no more than one is open at a time, and
-    stays readable (its Agg canvas keeps a renderer for window extents).
+
+@pytest.fixture(scope="session")
+def drawn(figure_dir):
+    """draw(name) -> the matplotlib figure of ``name``, written to ``figure_dir`` by its
+    module's own save() (layout, PNG, PDF, close) and drawn again on its Agg canvas.
+
+    Each figure is made once per session and shared by the tests that inspect it (none
+    changes it); save() has closed it in pyplot, so no more than one is open at a time, and
+    it stays readable (its Agg canvas keeps a renderer for window extents).
     """
     figures: dict[str, plt.Figure] = {}
-    out = tmp_path_factory.mktemp("drawn")
 
     def draw(name):
         if name not in figures:
             captured = []
-
-            def keep(fig, stem):
-                common.layout(fig)  # what save() does before writing
-                fig.canvas.draw()  # lays out ticks and parses every mathtext string
-                plt.close(fig)
-                captured.append(fig)
-
             with pytest.MonkeyPatch.context() as patch:
                 for module in (bounds, cfd, linsim, modes):  # figures look save up when run
+                    def keep(fig, stem, save=module.save):
+                        save(fig, stem)
+                        fig.canvas.draw()  # lays out ticks and parses every mathtext string
+                        captured.append(fig)
+
                     patch.setattr(module, "save", keep)
-                FIGURES[name](synthetic(name), out / name)
+                FIGURES[name](synthetic(name), figure_dir / name)
             figures[name] = captured[-1]
         return figures[name]
 
@@ -171,10 +174,10 @@ def test_figure_draws_with_mathtext_labels(drawn, name):
 
 
 @pytest.mark.parametrize("name", PAPER_FIGURES)
-def test_figure_writes_png_and_pdf(tmp_path, name):
-    FIGURES[name](synthetic(name), tmp_path / name)
+def test_figure_writes_png_and_pdf(drawn, figure_dir, name):
+    drawn(name)  # written by the figure's own save(), once for every test of the figure
     for ext in ("png", "pdf"):
-        assert (tmp_path / f"{name}.{ext}").stat().st_size > 1000
+        assert (figure_dir / f"{name}.{ext}").stat().st_size > 1000
 
 
 def _difference_axes(fig):
