@@ -126,19 +126,21 @@ def synthetic(name: str) -> dict:
     return table[name]
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def figure_dir(tmp_path_factory) -> Path:
     return tmp_path_factory.mktemp("figures")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def drawn(figure_dir):
     """draw(name) -> the matplotlib figure of ``name``, written to ``figure_dir`` by its
     module's own save() (layout, PNG, PDF, close) and drawn again on its Agg canvas.
 
-    Each figure is made once per session and shared by the tests that inspect it (none
-    changes it); save() has closed it in pyplot, so no more than one is open at a time, and
-    it stays readable (its Agg canvas keeps a renderer for window extents).
+    Each figure is made once and shared by the tests that inspect it (none changes it); the
+    fixture is module-scoped so that under xdist the tests of a figure share one worker
+    (tests/conftest.py) instead of each worker drawing it again.  save() has closed the
+    figure in pyplot, so no more than one is open at a time, and it stays readable (its Agg
+    canvas keeps a renderer for window extents).
     """
     figures: dict[str, plt.Figure] = {}
 
