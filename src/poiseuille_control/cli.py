@@ -12,7 +12,7 @@ is one line and status 2.  ``verify`` checks a results folder (:mod:`.verify`).
 
 Each command imports the numerics it uses when it runs (SciPy's optimisers, the Riccati
 solvers, the min-growth and response modules are not needed to parse arguments or to
-report a bad one), so a command starts in about half the time of importing them all.
+report a bad one): a refused command exits in about 70 % of the former start-up time.
 """
 
 from __future__ import annotations
