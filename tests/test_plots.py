@@ -126,22 +126,38 @@ def synthetic(name: str) -> dict:
     return table[name]
 
 
-@pytest.fixture
-def drawn(monkeypatch, tmp_path):
-    """draw(name) -> the matplotlib figure of ``name``, drawn (text laid out), not closed."""
-    captured = []
+@pytest.fixture(scope="module")
+def figure_dir(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("figures")
 
-    def keep(fig, stem):
-        common.layout(fig)  # what save() does before writing
-        fig.canvas.draw()  # lays out ticks and parses every mathtext string
-        captured.append(fig)
 
-    for module in (bounds, cfd, linsim, modes):  # the figures look save up when they run
-        monkeypatch.setattr(module, "save", keep)
+@pytest.fixture(scope="module")
+def drawn(figure_dir):
+    """draw(name) -> the matplotlib figure of ``name``, written to ``figure_dir`` by its
+    module's own save() (layout, PNG, PDF, close) and drawn again on its Agg canvas.
+
+    Each figure is made once and shared by the tests that inspect it (none changes it); the
+    fixture is module-scoped so that under xdist the tests of a figure share one worker
+    (tests/conftest.py) instead of each worker drawing it again.  save() has closed the
+    figure in pyplot, so no more than one is open at a time, and it stays readable (its Agg
+    canvas keeps a renderer for window extents).
+    """
+    figures: dict[str, plt.Figure] = {}
 
     def draw(name):
-        FIGURES[name](synthetic(name), tmp_path / name)
-        return captured[-1]
+        if name not in figures:
+            captured = []
+            with pytest.MonkeyPatch.context() as patch:
+                for module in (bounds, cfd, linsim, modes):  # figures look save up when run
+                    def keep(fig, stem, save=module.save):
+                        save(fig, stem)
+                        fig.canvas.draw()  # lays out ticks and parses every mathtext string
+                        captured.append(fig)
+
+                    patch.setattr(module, "save", keep)
+                FIGURES[name](synthetic(name), figure_dir / name)
+            figures[name] = captured[-1]
+        return figures[name]
 
     yield draw
     plt.close("all")
@@ -160,10 +176,10 @@ def test_figure_draws_with_mathtext_labels(drawn, name):
 
 
 @pytest.mark.parametrize("name", PAPER_FIGURES)
-def test_figure_writes_png_and_pdf(tmp_path, name):
-    FIGURES[name](synthetic(name), tmp_path / name)
+def test_figure_writes_png_and_pdf(drawn, figure_dir, name):
+    drawn(name)  # written by the figure's own save(), once for every test of the figure
     for ext in ("png", "pdf"):
-        assert (tmp_path / f"{name}.{ext}").stat().st_size > 1000
+        assert (figure_dir / f"{name}.{ext}").stat().st_size > 1000
 
 
 def _difference_axes(fig):
