@@ -1,0 +1,32 @@
+"""What each kind of process imports: every Snakemake invocation parses the rule files, and every
+job is a new interpreter, so a heavy import there is paid hundreds of times in a run
+(workflow/README.md).  Each case runs in a fresh interpreter."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+RULE_FILES = ("axes", "artefacts", "plots", "config_checks", "runnames")
+CASES = {
+    # what the rule files import, and what they must not
+    "rule files": (RULE_FILES, ("scipy", "matplotlib", "poiseuille_control.model")),
+    # a CFD job needs the solver and the model, not the bound search or the Riccati solvers
+    "CFD job": (("cfd_stages",), ("scipy.optimize", "matplotlib", "poiseuille_control.bounds",
+                                   "poiseuille_control.synthesis")),
+    # a figure job reads artefacts and draws; the numerics stay out
+    "figure job": (("plots", "plots.common"), ("scipy.optimize", "poiseuille_control.model",
+                                               "poiseuille_control.cfd.solver")),
+}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_a_process_imports_only_what_it_needs(case):
+    modules, absent = CASES[case]
+    code = "; ".join([*(f"import poiseuille_control.{m}" for m in modules), "import sys",
+                      f"print(sorted(m for m in {absent!r} if m in sys.modules))"])
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=120, check=True)
+    assert result.stdout.strip() == "[]", f"{case} imports {result.stdout.strip()}"
