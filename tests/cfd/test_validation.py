@@ -22,8 +22,11 @@ from ..conftest import paper_model
 DT = 0.05
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def setup():
+    """The N = 30 designs, once per worker: session scope (not module) leaves the three
+    CFD runs free to run on different xdist workers (tests/conftest.py groups only the
+    tests of module-scoped fixtures); the designs take a fraction of a second."""
     m = paper_model(30)
     ol = open_loop_bound(m)
     reg = lqr(m, 128.0)
