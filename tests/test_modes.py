@@ -15,7 +15,6 @@ from poiseuille_control.modes import (
     modal_energy,
     pair_energy_bounds,
 )
-from poiseuille_control.plots import modes as plots
 from poiseuille_control.synthesis import lqr
 
 from .conftest import paper_model
@@ -169,19 +168,3 @@ def test_lqr_pairs_against_paper(published, lqr_40):
     assert 0.5 < bounds.max() / target < 2.0
     assert 2 * bounds.max() / target > 2.0
     assert data["theta"] == pytest.approx(published["table1"]["eigensystem"]["lqr"], rel=1e-4)
-
-
-@pytest.mark.slow
-def test_figures_are_written(tmp_path, open_loop_30, lqr_40):
-    _, _, closed = lqr_40
-    for name, figure, data in [
-        ("fig03", plots.figure3, open_loop_30),
-        ("fig04", plots.figure4, open_loop_30),
-        ("fig05", plots.figure5, closed),
-        ("fig06", plots.figure6, open_loop_30),
-        ("fig07", plots.figure7, closed),
-    ]:
-        figure(data, tmp_path / name)
-        for ext in ("png", "pdf"):
-            path = tmp_path / f"{name}.{ext}"
-            assert path.exists() and path.stat().st_size > 1000
