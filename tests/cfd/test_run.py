@@ -2,7 +2,6 @@
 
 import logging
 import os
-import time
 
 import h5py
 import numpy as np
@@ -129,15 +128,13 @@ def test_unstable_run_is_recorded(tmp_path, mode):
     assert not os.path.exists(path + ".checkpoint.h5")
 
 
-def test_coarse_run_to_t100_is_fast(tmp_path, caplog):
+def test_coarse_run_to_t100_grows_by_lift_up_and_logs_its_progress(tmp_path, caplog):
+    """(Its speed is measured by benchmarks/bench_cfd.py, not here.)"""
     g = make_grid(24, 16, BETA, 1.5)
     path = str(tmp_path / "coarse.h5")
-    start = time.perf_counter()
     with caplog.at_level(logging.INFO, logger="poiseuille_control.cfd.run"):
         res = run_simulation(_vortex(g), g, R, 0.05, 100.0, path, sample_every=20,
                              checkpoint_every=500, log_every_seconds=0.0)
-    elapsed = time.perf_counter() - start
-    assert elapsed < 30.0
     assert res.status == "completed" and res.steps == 2000
     data, final, _ = _read(path)
     assert len(data["t"]) == 101
