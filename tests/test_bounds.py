@@ -201,3 +201,31 @@ def test_peak_phase_makes_each_vector_real_and_positive_at_its_peak():
         np.testing.assert_allclose(np.abs(row), np.abs(original))
     assert peak_phase(rows)[3] == 1.0
 
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_local_maxima_are_the_sampled_peaks_of_epsilon_and_the_largest_is_theta(seed):
+    """Every local maximum of epsilon(t) on a dense grid that reaches half the largest is
+    found, at its time and height, and the largest is the search's theta."""
+    rng = np.random.default_rng(seed)
+    n = 6
+    T = rng.standard_normal((n, n))
+    D = np.zeros((n, n))
+    for i, (r, w) in enumerate(zip(-rng.uniform(0.05, 0.5, 3), rng.uniform(1, 6, 3),
+                                   strict=True)):
+        D[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = [[r, w], [-w, r]]
+    A, Q = T @ D @ np.linalg.inv(T), random_spd(n, rng)
+    peaks = transient_bound(A, Q).local_maxima(0.5)
+    times = np.linspace(0, 60.0, 12001)
+    eps = brute_force(A, Q, times)
+    dense = [i for i in range(1, len(eps) - 1)
+             if eps[i] >= eps[i - 1] and eps[i] >= eps[i + 1] and eps[i] >= 0.5 * eps.max()]
+    assert len(peaks) == len(dense)
+    for (t, e), i in zip(sorted(peaks), dense, strict=True):
+        assert abs(t - times[i]) < 0.01 and e == pytest.approx(eps[i], rel=1e-4)
+        assert e >= eps[i] * (1 - 1e-12)  # refined: at least the grid's sample
+    assert max(e for _, e in peaks) == pytest.approx(diachronic_bound(A, Q).theta, rel=1e-12)
+
+
+def test_local_maxima_of_a_system_whose_energy_never_grows():
+    assert transient_bound(np.diag([-1.0, -2.0]), np.eye(2)).local_maxima() == [(0.0, 1.0)]

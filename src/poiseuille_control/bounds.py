@@ -192,9 +192,7 @@ class TransientBound:
             t_scan = np.asarray(t_scan, dtype=float)
             eps_scan = self.epsilon(t_scan)
         best_t, best_eps = 0.0, 1.0  # epsilon(0) = 1
-        interior = np.flatnonzero(
-            (eps_scan[1:-1] >= eps_scan[:-2]) & (eps_scan[1:-1] >= eps_scan[2:])
-        ) + 1
+        interior = _sampled_maxima(eps_scan)
         for i in interior[np.argsort(eps_scan[interior])[::-1]]:
             # max over [t_i-1, t_i+1] <= eps(t_i-1) e^{2 omega (t_i+1 - t_i-1)}, in logs
             log_reachable = math.log(max(eps_scan[i - 1], 1e-300)) + 2 * omega * (
@@ -212,6 +210,19 @@ class TransientBound:
         self.theta, self.t_max = best_eps, best_t
         self.x_worst = self.worst_initial_condition(best_t)
         return self
+
+    def local_maxima(self, fraction: float = 0.0) -> list[tuple[float, float]]:
+        """(t, epsilon) of every local maximum of epsilon(t) whose sample reaches ``fraction``
+        of the largest sample, from :meth:`search`'s scan, each refined by its golden
+        section (all of them, where the search skips those that cannot beat the best);
+        [(0, 1)] if the energy never grows."""
+        omega = self.numerical_abscissa
+        if omega <= 0:
+            return [(0.0, 1.0)]
+        t, eps = self._scan(self.horizon(), omega)
+        peaks = [self._golden(t[i - 1], t[i], t[i + 1], eps[i])
+                 for i in _sampled_maxima(eps) if eps[i] >= fraction * eps.max()]
+        return peaks or [(float(t[np.argmax(eps)]), float(eps.max()))]
 
     def _scan(self, horizon: float, omega: float) -> tuple[NDArray, NDArray]:
         """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations first,
@@ -257,6 +268,11 @@ class TransientBound:
         if not (a <= result.x <= c) or -result.fun < eps_b:
             return b, eps_b
         return float(result.x), float(-result.fun)
+
+
+def _sampled_maxima(eps: NDArray) -> NDArray[np.intp]:
+    """Indices of the interior samples that are local maxima of a scan of epsilon(t)."""
+    return np.flatnonzero((eps[1:-1] >= eps[:-2]) & (eps[1:-1] >= eps[2:])) + 1
 
 
 def _largest_gram_eigenvalue(Phi: NDArray) -> float:

@@ -308,16 +308,8 @@ PEAK_FRACTION = 0.5  # local maxima of epsilon(t) above this fraction of theta a
 def local_peaks(M: NDArray, fraction: float = PEAK_FRACTION) -> list[tuple[float, float]]:
     """(t, epsilon) of every local maximum of epsilon(t) above ``fraction`` of the largest,
     from the bound search's own scan (horizon, resolution) refined by its golden section
-    (:meth:`TransientBound.search`); (0, 1) if the energy never grows."""
-    bound = transient_bound(M)
-    omega = bound.numerical_abscissa
-    if omega <= 0:
-        return [(0.0, 1.0)]
-    t_scan, eps = bound._scan(bound.horizon(), omega)
-    interior = np.flatnonzero((eps[1:-1] >= eps[:-2]) & (eps[1:-1] >= eps[2:])) + 1
-    peaks = [bound._golden(t_scan[i - 1], t_scan[i], t_scan[i + 1], eps[i])
-             for i in interior if eps[i] >= fraction * eps.max()]
-    return peaks or [(float(t_scan[np.argmax(eps)]), float(eps.max()))]
+    (:meth:`TransientBound.local_maxima`); (0, 1) if the energy never grows."""
+    return transient_bound(M).local_maxima(fraction)
 
 
 def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: int = 20,
