@@ -127,6 +127,7 @@ def test_reader_closing_the_pipe_stops_with_one_line():
     assert stderr.splitlines() == ["poiseuille-control: output stopped: its reader closed the pipe"]
 
 
+@pytest.mark.slow  # a min-growth design (about 5 s): `make test` only
 def test_min_growth_json_prints_the_design_and_its_lqr(capsys):
     """The printed gain is the design's: its theta (from the paper's bound search on the
     complex paper-state gain) is the printed theta, below LQR's at the same N."""

@@ -70,6 +70,7 @@ def test_modal_gradient_matches_expm_frechet_and_finite_differences():
     assert (plus - minus) / 2 == pytest.approx(np.real(np.vdot(grad, dK)), rel=1e-4)
 
 
+@pytest.mark.slow  # a min-growth design of the flow (about 10 s): `make test` only
 def test_refinement_equalises_the_peaks_of_epsilon(lq_design):
     """At the min-growth optimum theta is a minimax: two or more local maxima of epsilon(t)
     are equal (where BFGS would stall).  The refinement is the design's (refine_gain from
@@ -142,6 +143,7 @@ def lq_design() -> mg.GrowthDesign:
     return mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("lq",))
 
 
+@pytest.mark.slow  # a min-growth design of the flow (about 10 s): `make test` only
 def test_min_growth_feedback_beats_lqr_on_the_paper_case(lq_design):
     model, regulator, _ = flow_case()
     design = lq_design
@@ -157,6 +159,7 @@ def test_min_growth_feedback_beats_lqr_on_the_paper_case(lq_design):
     assert design.unavoidable_rate > 0
 
 
+@pytest.mark.slow  # a min-growth design of the flow (about 10 s): `make test` only
 def test_min_growth_estimator_is_the_dual_problem():
     model, _, _ = flow_case()
     estimator = lqe(model, 2.0**-6, "tuned-outer")
