@@ -157,3 +157,12 @@ def test_min_growth_bad_input_one_line_exit_2(extra, needle):
                  "--N", "12", *extra)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and needle in result.stderr
+
+
+def test_min_growth_help_states_the_librarys_default_order(capsys):
+    from poiseuille_control.min_growth import DEFAULT_ORDER
+
+    with pytest.raises(SystemExit):
+        main(["min-growth", "--help"])
+    assert f"(default {DEFAULT_ORDER}, min_growth.DEFAULT_ORDER)" in " ".join(
+        capsys.readouterr().out.split())

@@ -31,6 +31,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
+from scipy.optimize import minimize_scalar
 
 from .energy import energy_factor
 
@@ -253,9 +254,6 @@ class TransientBound:
         return np.linspace(0.0, horizon, n_lin)
 
     def _golden(self, a: float, b: float, c: float, eps_b: float) -> tuple[float, float]:
-        # imported here: the CLI parses its arguments without SciPy's optimisers
-        from scipy.optimize import minimize_scalar
-
         def negative_epsilon(t: float) -> float:
             return -self.epsilon(t)
 

@@ -26,7 +26,6 @@ from typing import TYPE_CHECKING
 
 from . import verify
 from .bases import DISCRETISATIONS
-from .min_growth import DEFAULT_ORDER
 from .terminal import OneLineErrorParser, emit
 
 if TYPE_CHECKING:
@@ -245,8 +244,11 @@ def _add_min_growth_parser(sub) -> None:
     _flow_arguments(design)
     design.add_argument("--input-bound", type=_positive_float("input-bound"), default=None,
                         metavar="MU", help="LMI input bound: ||u(t)|| <= MU sqrt(gamma)")
-    design.add_argument("--order", type=_integer("order", 2), default=DEFAULT_ORDER,
-                        help=f"order of the reduced design model (default {DEFAULT_ORDER})")
+    design.add_argument("--order", type=_integer("order", 2), default=None,
+                        # the number written out: importing min_growth would cost every
+                        # command SciPy's optimisers (tests/test_cli.py checks it)
+                        help="order of the reduced design model (default 10, "
+                             "min_growth.DEFAULT_ORDER)")
     design.add_argument("--estimator", action="store_true",
                         help="design the estimator gain L (theta_Error of A - LC) instead")
     design.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
@@ -255,19 +257,20 @@ def _add_min_growth_parser(sub) -> None:
 
 
 def _min_growth(args: argparse.Namespace) -> dict:
-    from .min_growth import min_growth_estimator, min_growth_feedback
+    from .min_growth import DEFAULT_ORDER, min_growth_estimator, min_growth_feedback
     from .model import FlowParameters, build_model
     from .synthesis import lqe, lqr
 
+    order = DEFAULT_ORDER if args.order is None else args.order
     params = FlowParameters(args.alpha, args.beta, args.reynolds, args.N)
     model = build_model(params, "both", shear_stress=True, discretisation=args.discretisation)
     if args.estimator:
         start = lqe(model, args.s, "tuned-outer").L_complex
-        design = min_growth_estimator(model, start, args.order, args.input_bound)
+        design = min_growth_estimator(model, start, order, args.input_bound)
         lq, gain = "lqe", "L"
     else:
         start = lqr(model, args.r).K_complex
-        design = min_growth_feedback(model, start, args.order, args.input_bound)
+        design = min_growth_feedback(model, start, order, args.input_bound)
         lq, gain = "lqr", "K"
     return {
         "system": "estimator" if args.estimator else "state-feedback",

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
+from scipy.optimize import minimize, minimize_scalar
 
 from .bounds import (
     EIGENBASIS_CONDITION_LIMIT,
@@ -324,9 +325,6 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
     ``step`` about the best gain so far; the box halves after a round that does not improve
     theta and grows after one that does.
     """
-    # imported here: the CLI parses its arguments without SciPy's optimisers
-    from scipy.optimize import minimize
-
     shape = (B.shape[1], V.shape[1])
     half = shape[0] * shape[1]
     best_K, best = K0, growth(A - B @ K0)[0]
@@ -413,8 +411,6 @@ def output_peak(M: NDArray, K: NDArray, points: int = 400) -> tuple[float, float
     i = int(np.argmax(values))
     lo, hi = times[max(i - 1, 0)], times[min(i + 1, len(times) - 1)]
     if hi > lo:
-        from scipy.optimize import minimize_scalar
-
         res = minimize_scalar(lambda t: -sigma(t), bounds=(lo, hi), method="bounded",
                               options={"xatol": 1e-8 * max(hi, 1.0)})
         if -res.fun > values[i]:
