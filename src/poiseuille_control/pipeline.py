@@ -1,7 +1,10 @@
-"""Workflow stages: each reads artefacts, calls the numerical modules, writes one artefact.
+"""Workflow stages of the linear chain and the tables: each reads artefacts, calls the
+numerical modules, writes one artefact.
 
-The Snakemake scripts in ``workflow/scripts`` call exactly one of these functions.  Every
-function is usable on its own (and tested) without Snakemake.
+A job (``workflow/scripts/stage.py``) calls exactly one stage function: one of these, or the
+CFD run (:mod:`.cfd_stages`), a figure (:func:`.plots.figure_stage`) or a study's stage, each
+in its own module so that a job imports only what it runs.  Every function is usable on its
+own (and tested) without Snakemake.
 """
 
 from __future__ import annotations
