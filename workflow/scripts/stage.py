@@ -1,7 +1,7 @@
 """Run one pipeline stage: named inputs, outputs and params are the stage function's arguments.
 
 ``params.stage`` names a function of poiseuille_control.pipeline, or "module.function" for
-another module of the package (cfd_stages, plots, the studies' stage modules).
+another module of the package (the studies' stages are in study_stages).
 Everything the stage prints, warns or raises goes to the rule's log; on failure the terminal
 gets one line (the error, and where the traceback is), and the job exits 1.
 """
