@@ -46,7 +46,6 @@ def parse_axis_label(label: str) -> NDArray[np.float64]:
     return axis(float(match[1]), float(match[2]), int(match[3]))
 
 
-
 def probe_points(alphas: Sequence[float], betas: Sequence[float],
                  extra: Sequence[tuple[float, float]] = ()) -> list[tuple[float, float]]:
     """Corners, edge midpoints and centre of the grid's box (and ``extra`` points inside it),

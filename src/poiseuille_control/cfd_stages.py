@@ -27,8 +27,8 @@ def cfd_stage(model_path: str, bound_path: str, reference_path: str, output: str
     """One non-linear run (section 6.7): X_worst of ``bound_path`` at E(0) = multiple * E_0.
 
     ``system`` is 'ol' (open loop, LQE observing), 'lqr', 'lqg' or a min-growth loop
-    (CFD_LOOPS).  E_0 comes from the
-    open-loop bound artefact ``reference_path``.  Resumes from its checkpoint if one exists.
+    (CFD_LOOPS).  E_0 comes from the open-loop bound artefact ``reference_path``.  Resumes
+    from its checkpoint if one exists.
     """
     model = load_model(model_path)
     x0 = read_h5(bound_path)[0]["x_worst"]
