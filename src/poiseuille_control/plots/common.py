@@ -263,8 +263,14 @@ def title_and_note(fig, name: str, **fields) -> None:
     fig._note_lines = note.count("\n") + 1  # read by save() to keep the axes clear of it
 
 
+DPI = 120  # of the PNG, and of the layout
+
+
 def layout(fig) -> None:
-    """Tight layout above the notes (legends below their axes included)."""
+    """Tight layout above the notes (legends below their axes included), at the PNG's DPI."""
+    # matplotlib parses each mathtext string once per resolution, and the notes are long
+    # mathtext paragraphs: laid out at another DPI, they would be parsed a third time
+    fig.set_dpi(DPI)
     lines = getattr(fig, "_note_lines", 0)
     bottom = (lines * NOTE_FONTSIZE * 1.45 + 6) / (fig.get_figheight() * 72) if lines else 0
     fig.tight_layout(rect=(0, bottom, 1, 1))
@@ -277,7 +283,7 @@ def save(fig, stem: str | os.PathLike) -> None:
     try:
         for ext in ("png", "pdf"):
             with atomic_path(stem.with_suffix(f".{ext}")) as tmp:
-                fig.savefig(tmp, dpi=120, format=ext)
+                fig.savefig(tmp, dpi=DPI, format=ext)
     finally:
         plt.close(fig)
 
