@@ -19,6 +19,7 @@ from poiseuille_control.config_checks import (
     check_axis,
     check_config,
     check_setup,
+    load_yaml,
 )
 from poiseuille_control.runnames import SYSTEM_KEYS
 
@@ -54,6 +55,21 @@ def refusal(cfg: dict) -> str:
 @pytest.mark.parametrize("name", ["config.yaml", "quick.yaml"])
 def test_the_shipped_configs_pass(name):
     check_config(yaml.safe_load((REPO / "config" / name).read_text()), REPO)
+
+
+@pytest.mark.parametrize("path", ["config/schema.yaml", "config/config.yaml",
+                                  "config/quick.yaml", "data/published.yaml"])
+def test_load_yaml_reads_as_pyyaml_safe_load_does(path):
+    """libyaml's parser (where PyYAML has it) must not change a value the workflow reads."""
+    text = (REPO / path).read_text()
+    loaded = load_yaml(REPO / path)
+    assert loaded == yaml.safe_load(text) and repr(loaded) == repr(yaml.safe_load(text))
+
+
+def test_load_yaml_refuses_python_objects(tmp_path):
+    (tmp_path / "bad.yaml").write_text("!!python/object/apply:os.system ['true']\n")
+    with pytest.raises(yaml.YAMLError):
+        load_yaml(tmp_path / "bad.yaml")
 
 
 BAD_CONFIGS = [  # (key, value, what the one line must say)

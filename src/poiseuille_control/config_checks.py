@@ -10,6 +10,7 @@ Kept free of heavy imports (no numpy): the workflow runs this on every start.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import shlex
@@ -24,6 +25,19 @@ from .runnames import SYSTEM_KEYS, run_name
 
 SCHEMA = "config/schema.yaml"
 STUDY_AXES = ("maps.alpha", "maps.beta", "scaling.alpha", "scaling.beta", "robustness.reynolds")
+
+
+def load_yaml(path: str | Path) -> Any:
+    """A YAML file, safely, by libyaml's parser where PyYAML has it: the same result, about
+    six times faster, and the workflow reads the schema and the paper's numbers on every
+    start (each dry run, each SLURM job)."""
+    return yaml.load(Path(path).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
+@functools.cache
+def load_schema(root: str | Path) -> dict:
+    """config/schema.yaml of the checkout ``root`` (read once a process)."""
+    return load_yaml(Path(root) / SCHEMA)
 
 
 class ConfigError(ValueError):
@@ -42,7 +56,7 @@ def check_config(cfg: Mapping[str, Any], root: str | Path) -> None:
     """
     root = Path(root)
     check_finite(cfg)
-    check_schema(cfg, yaml.safe_load((root / SCHEMA).read_text()))
+    check_schema(cfg, load_schema(root))
     published = check_published(cfg["published"], root)
     check_table_runs(cfg["cfd"]["runs"], published)
     check_times(cfg)
@@ -84,7 +98,7 @@ def check_published(path: str, root: Path) -> dict:
         raise ConfigError("published", f"{path!r} lies outside the checkout {root}")
     if not Path(path).is_file():
         raise ConfigError("published", f"{path!r} does not exist")
-    return yaml.safe_load(Path(path).read_text())
+    return load_yaml(path)
 
 
 def whole_multiple(a: float, b: float) -> bool:

@@ -1,19 +1,16 @@
 # Configuration checks and path helpers shared by every rule.
 import sys
-from pathlib import Path
 
-import yaml
 from poiseuille_control.config_checks import (
     ConfigError,
     SetupError,
     check_config,
     check_setup,
+    load_schema,
     study_sample_every,
 )
 from poiseuille_control.plots import PAPER_FIGURES, REGISTRY, STUDY_FIGURES
 from poiseuille_control.runnames import run_name, study_input
-
-SCHEMA = Path(workflow.basedir) / "config" / "schema.yaml"
 
 # The same checks in the dry run as in the real run, before any job (config_checks).
 try:
@@ -26,7 +23,7 @@ except SetupError as err:
     print(f"error: {err}", file=sys.stderr)
     sys.exit(1)
 
-_SCHEMA = yaml.safe_load(SCHEMA.read_text())["properties"]
+_SCHEMA = load_schema(workflow.basedir)["properties"]
 NOISE_KINDS = _SCHEMA["lqe"]["properties"]["process_noise"]["enum"]
 CFD_SYSTEMS = list(_SCHEMA["cfd"]["properties"]["runs"]["properties"])
 
