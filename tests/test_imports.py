@@ -19,6 +19,8 @@ CASES = {
     # a figure job reads artefacts and draws; the numerics stay out
     "figure job": (("plots", "plots.common"), ("scipy.optimize", "poiseuille_control.model",
                                                "poiseuille_control.cfd.solver")),
+    # the CLI imports a command's numerics when that command runs (`--help`, `verify`: none)
+    "CLI": (("cli",), ("scipy", "matplotlib", "poiseuille_control.model")),
 }
 
 

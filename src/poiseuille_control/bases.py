@@ -23,7 +23,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from .chebyshev import derivative_values, gauss_lobatto_points, wall_derivative_values
@@ -215,11 +214,11 @@ def velocity_coefficient_map(N: int, weak: bool = False) -> NDArray[np.float64]:
     kept, eliminated = constraints[:, :n], constraints[:, n:]
     rhs_wall = np.zeros((len(constraints), 2))
     rhs_wall[0, 0] = rhs_wall[1, 1] = 1.0
-    solve = sla.lu_factor(eliminated)
+    solved = np.linalg.solve(eliminated, np.hstack([-kept, rhs_wall]))
     P = np.zeros((N + 1, layout.size))
     P[:n, layout.velocity] = np.eye(n)
-    P[n:, layout.velocity] = -sla.lu_solve(solve, kept)
-    P[n:, layout.wall] = sla.lu_solve(solve, rhs_wall)
+    P[n:, layout.velocity] = solved[:, :n]
+    P[n:, layout.wall] = solved[:, n:]
     return P
 
 
