@@ -134,7 +134,8 @@ def figure_dir(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def drawn(figure_dir):
     """draw(name) -> the matplotlib figure of ``name``, written to ``figure_dir`` by its
-    module's own save() (layout, PNG, PDF, close) and drawn again on its Agg canvas.
+    module's own save() (layout, PDF, then PNG: a draw on its Agg canvas, which lays out the
+    ticks and parses every mathtext string, close).
 
     Each figure is made once and shared by the tests that inspect it (none changes it); the
     fixture is module-scoped so that under xdist the tests of a figure share one worker
@@ -150,8 +151,7 @@ def drawn(figure_dir):
             with pytest.MonkeyPatch.context() as patch:
                 for module in (bounds, cfd, linsim, modes):  # figures look save up when run
                     def keep(fig, stem, save=module.save):
-                        save(fig, stem)
-                        fig.canvas.draw()  # lays out ticks and parses every mathtext string
+                        save(fig, stem)  # its last write, the PNG, drew the Agg canvas
                         captured.append(fig)
 
                     patch.setattr(module, "save", keep)

@@ -277,11 +277,15 @@ def layout(fig) -> None:
 
 
 def save(fig, stem: str | os.PathLike) -> None:
-    """Write ``stem``.png and ``stem``.pdf (atomically) and close the figure."""
+    """Write ``stem``.pdf and ``stem``.png (atomically) and close the figure.
+
+    The PNG goes last: writing it is a draw on the figure's own Agg canvas, so the figure is
+    left laid out as on screen (its ticks and text extents are those of the PNG).
+    """
     stem = Path(stem)
     layout(fig)
     try:
-        for ext in ("png", "pdf"):
+        for ext in ("pdf", "png"):
             with atomic_path(stem.with_suffix(f".{ext}")) as tmp:
                 fig.savefig(tmp, dpi=DPI, format=ext)
     finally:
