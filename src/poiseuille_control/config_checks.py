@@ -34,10 +34,14 @@ def load_yaml(path: str | Path) -> Any:
     return yaml.load(Path(path).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
-@functools.cache
 def load_schema(root: str | Path) -> dict:
     """config/schema.yaml of the checkout ``root`` (read once a process)."""
-    return load_yaml(Path(root) / SCHEMA)
+    return _schema_of(Path(root).resolve())
+
+
+@functools.cache
+def _schema_of(root: Path) -> dict:
+    return load_yaml(root / SCHEMA)
 
 
 class ConfigError(ValueError):
