@@ -241,7 +241,8 @@ def convergence_stage(output: str, csv: str, alpha: float, beta: float, reynolds
                       discretisation: str = "weak", starts: Sequence[str] = START_GAINS,
                       rounds: int = MAX_ROUNDS) -> None:
     """theta of the min-growth gain against the reduced order (at N) and against N (at
-    ``order``), each refined from the LQR gain of weight r and evaluated on the full model."""
+    ``order``), each designed as the study's design is (from the LQR gain of weight r and
+    ``starts``, ``rounds`` trust-region rounds) and evaluated on the full model."""
     rows = []
     cases = [("order", int(q), int(N)) for q in orders]
     cases += [("N", int(order), int(n)) for n in N_values]

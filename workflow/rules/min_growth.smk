@@ -62,6 +62,7 @@ rule min_growth_tradeoff_point:
         N=MG["N"],
         r=lambda wc: float(wc.r),
         order=MG["order"],
+        rounds=MG["rounds"],
     script:
         "../scripts/stage.py"
 
@@ -110,6 +111,8 @@ rule min_growth_convergence:
         order=MG["order"],
         N_values=MG["N_values"],
         N=MG["N"],
+        starts=MG["starts"],
+        rounds=MG["rounds"],
     script:
         "../scripts/stage.py"
 
