@@ -36,6 +36,8 @@ def test_existing_artefact_survives_a_failed_rewrite(tmp_path):
         np.testing.assert_array_equal(f["x"][()], np.ones(2))
 
 
+# Regression: a damaged artefact was trusted, then failed deep in h5py naming no file.
+
 def _artefact(tmp_path):
     path = tmp_path / "results" / "N16.h5"
     write_h5(path, {"A": np.arange(4000.0).reshape(40, 100), "x_worst": np.ones(3)},

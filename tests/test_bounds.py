@@ -202,7 +202,6 @@ def test_peak_phase_makes_each_vector_real_and_positive_at_its_peak():
     assert peak_phase(rows)[3] == 1.0
 
 
-
 @pytest.mark.parametrize("seed", range(3))
 def test_local_maxima_are_the_sampled_peaks_of_epsilon_and_the_largest_is_theta(seed):
     """Every local maximum of epsilon(t) on a dense grid that reaches half the largest is

@@ -28,6 +28,3 @@ def test_model_round_trip_keeps_the_output_definition(tmp_path):
     loaded = load_model(tmp_path / "m.h5")
     assert loaded.outputs == "both" and loaded.shear_stress
     np.testing.assert_array_equal(loaded.C, m.C)
-
-
-# Regression: a damaged artefact was trusted, then failed deep in h5py naming no file.
