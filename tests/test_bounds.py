@@ -32,16 +32,18 @@ def random_spd(n, rng):
     return M @ M.T + n * np.eye(n)
 
 
-@pytest.mark.slow
 def test_two_by_two_non_normal_analytic():
-    """A = [[-1, a], [0, -2]], Q = I: compare with a fine brute-force scan."""
+    """A = [[-1, a], [0, -2]], Q = I: e^{At} = [[e^-t, a (e^-t - e^-2t)], [0, e^-2t]], and the
+    2 x 2 singular value sigma_max^2 = (F + sqrt(F^2 - 4 det^2)) / 2, F = ||e^{At}||_F^2."""
     a = 10.0
     A = np.array([[-1.0, a], [0.0, -2.0]])
     b = diachronic_bound(A)
-    times = np.linspace(0, 3, 30001)
-    eps = brute_force(A, np.eye(2), times)
-    assert b.theta == pytest.approx(eps.max(), rel=1e-8)
-    assert b.t_max == pytest.approx(times[eps.argmax()], abs=2e-4)
+    t = np.linspace(0, 3, 300001)
+    e1, e2 = np.exp(-t), np.exp(-2 * t)
+    F = e1**2 + (a * (e1 - e2)) ** 2 + e2**2
+    exact = (F + np.sqrt(F**2 - 4 * (e1 * e2) ** 2)) / 2
+    assert b.theta == pytest.approx(exact.max(), rel=1e-9)
+    assert b.t_max == pytest.approx(t[exact.argmax()], abs=2e-5)
     assert b.method == "eigensystem"
 
 
@@ -55,7 +57,20 @@ def test_jordan_block_uses_well_conditioned_fallback():
     assert b.t_max == pytest.approx(t[exact.argmax()], abs=1e-4)
 
 
-@pytest.mark.slow
+def rotation_epsilon(T, rates, freqs, Q, times):
+    """sigma_max^2(Q^1/2 e^{At} Q^-1/2) for A = T D T^-1, D of 2 x 2 blocks [[r, w], [-w, r]],
+    from the exact e^{Dt} (blocks e^{rt} [[cos wt, sin wt], [-sin wt, cos wt]]), no eigensolver."""
+    t = np.asarray(times)[:, None]
+    E = np.zeros((t.size, len(T), len(T)))
+    for i, (decay, rotation) in enumerate(zip(np.exp(rates * t).T, (freqs * t).T, strict=True)):
+        cos, sin = decay * np.cos(rotation), decay * np.sin(rotation)
+        E[:, 2 * i, 2 * i], E[:, 2 * i, 2 * i + 1] = cos, sin
+        E[:, 2 * i + 1, 2 * i], E[:, 2 * i + 1, 2 * i + 1] = -sin, cos
+    L = sla.cholesky(Q, lower=False)
+    Phi = (L @ T) @ E @ np.linalg.solve(L @ T, np.eye(len(T)))
+    return np.linalg.norm(Phi, 2, axis=(1, 2)) ** 2
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_random_stable_matrices_with_many_local_maxima(seed):
     """Oscillatory non-normal systems and non-identity Q: the global maximum is found."""
@@ -71,10 +86,12 @@ def test_random_stable_matrices_with_many_local_maxima(seed):
     Q = random_spd(n, rng)
     b = diachronic_bound(A, Q)
     times = np.linspace(0, 60.0, 12001)
-    eps = brute_force(A, Q, times)
+    eps = rotation_epsilon(T, rates, freqs, Q, times)
+    # eq. 27 by expm agrees to its own round-off (T is ill-conditioned for some seeds)
+    assert eps[::400] == pytest.approx(brute_force(A, Q, times[::400]), rel=1e-7)
     best = times[eps.argmax()]
     fine = np.linspace(best - 0.005, best + 0.005, 2001)
-    eps_fine = brute_force(A, Q, fine)
+    eps_fine = rotation_epsilon(T, rates, freqs, Q, fine)
     assert b.theta == pytest.approx(eps_fine.max(), rel=1e-8)
     assert b.t_max == pytest.approx(fine[eps_fine.argmax()], abs=1e-4)
     # the worst initial condition attains theta at t_max, with unit energy
