@@ -211,6 +211,22 @@ def test_squire_eigenvalues_exact():
     np.testing.assert_allclose(closest(full, exact), exact, rtol=1e-8)
 
 
+@pytest.mark.parametrize("discretisation", ["weak", "galerkin"])
+@pytest.mark.parametrize("N", [24, 100])
+@pytest.mark.parametrize("k", [1e-5, 1e-9, 1e-12])
+def test_longest_waves_decay_at_the_first_squire_rate(k, N, discretisation):
+    """As k -> 0 the least-damped mode is the first Squire mode, -(pi^2/4 + k^2)/R (exact at
+    alpha = 0).  Regression: below k ~ 1e-8 the weak forms' vorticity penalty came out ~1e17
+    (round-off amplified by the scaling of the constant-vorticity mode) and the model had a
+    spurious unstable eigenvalue."""
+    R = 1000.0
+    exact = -(np.pi**2 / 4 + k**2) / R
+    for alpha, beta in ((0.0, k), (0.8 * k, 0.6 * k), (k / np.sqrt(2), k / np.sqrt(2))):
+        model = build_model(FlowParameters(alpha, beta, R, N), discretisation=discretisation)
+        slowest = np.linalg.eigvals(model.A_velocity_internal).real.max()
+        assert slowest == pytest.approx(exact, rel=1e-9 if alpha == 0 else 1e-6)
+
+
 def test_orr_sommerfeld_alpha_zero_eigenvalues_exact():
     R, beta = 5000.0, 2.044
     m = paper_model(60)

@@ -48,7 +48,10 @@ def _nitsche_penalty(volume: NDArray, cross: NDArray, wall: NDArray) -> float:
     Bisection on the smallest eigenvalue after Jacobi scaling (the forms' entries span many
     orders of magnitude); relative accuracy 1e-3, ample for a penalty used with a margin.
     """
-    d = 1.0 / np.sqrt(np.diag(volume))
+    diagonal = np.diag(volume).real
+    # The constant vorticity mode has no gradient, so its entry is 2 k^2: scaled by it alone,
+    # round-off would pass dissipative()'s tolerance below k ~ 1e-8 (a penalty ~1e17).
+    d = 1.0 / np.sqrt(np.maximum(diagonal, np.finfo(float).eps * diagonal.max()))
     base = d[:, None] * (volume + cross) * d
     wall_part = d[:, None] * (wall.T @ wall) * d
 
