@@ -1,4 +1,4 @@
-"""Test 4: small-amplitude lift-up against an independent 1D linear reference at wavenumber beta.
+"""Test 4: small-amplitude lift-up against an independent 1D linear reference, at three (beta, R).
 
 Reference: the streamwise-constant linearised equations (eq. 3 without (u.grad)u) in the
 velocity-vorticity form, on a fine uniform finite-difference mesh, integrated exactly in time by
@@ -11,6 +11,7 @@ with w = i Dv / b from continuity. It shares nothing with the finite-volume solv
 """
 
 import numpy as np
+import pytest
 import scipy.linalg
 
 from poiseuille_control.cfd import (
@@ -22,13 +23,13 @@ from poiseuille_control.cfd import (
     mode_energy,
 )
 
-BETA = 2.044
-R = 5000.0
 AMP = 1e-6
 TIMES = (50.0, 100.0, 200.0)
+# the paper's point, a longer wave at a lower R and a shorter one at a higher R
+CASES = [(2.044, 5000.0), (1.0, 2000.0), (4.0, 10000.0)]
 
 
-def _reference_energy(times, n=200):
+def _reference_energy(times, beta, R, n=200):
     h = 2.0 / n
     y = np.linspace(-1.0, 1.0, n + 1)
     yi = y[1:-1]
@@ -41,8 +42,8 @@ def _reference_energy(times, n=200):
           + np.diag(np.ones(m - 2), -2))
     d4[0, 0] = d4[-1, -1] = 7.0  # clamped wall: ghost v_{-1} = v_1 (Dv = 0), v_0 = 0
     d4 /= h**4
-    lap = d2 - BETA**2 * eye
-    a_v = np.linalg.solve(lap, d4 - 2 * BETA**2 * d2 + BETA**4 * eye) / R
+    lap = d2 - beta**2 * eye
+    a_v = np.linalg.solve(lap, d4 - 2 * beta**2 * d2 + beta**4 * eye) / R
     a = np.block([[a_v, np.zeros((m, m))], [np.diag(2.0 * yi), lap / R]])
     x0 = np.concatenate([AMP * (1 - yi**2) ** 2, np.zeros(m)])
     out, u_last = [], None
@@ -50,20 +51,21 @@ def _reference_energy(times, n=200):
         x = scipy.linalg.expm(a * t) @ x0
         v = np.concatenate([[0.0], x[:m], [0.0]])
         u = np.concatenate([[0.0], x[m:], [0.0]])
-        w_abs = np.gradient(v, h, edge_order=2) / BETA
+        w_abs = np.gradient(v, h, edge_order=2) / beta
         out.append(np.trapezoid(u**2 + v**2 + w_abs**2, y) / 8.0)
         u_last = u
     return np.array(out), y, u_last
 
 
-def test_liftup_matches_linear_reference():
-    g = make_grid(32, 16, BETA, 1.5)
+@pytest.mark.parametrize("beta,R", CASES)
+def test_liftup_matches_linear_reference(beta, R):
+    g = make_grid(32, 16, beta, 1.5)
     dt = 0.1
     f = fields_from_profiles(
         g,
         lambda y: 0.0 * y,
         lambda y: AMP * (1 - y**2) ** 2 + 0j,
-        lambda y: 1j * AMP * (-4.0 * y * (1 - y**2)) / BETA,
+        lambda y: 1j * AMP * (-4.0 * y * (1 - y**2)) / beta,
     )
     solver = ChannelSolver(g, R, dt)
     energies = [mode_energy(f, g)]
@@ -73,13 +75,13 @@ def test_liftup_matches_linear_reference():
             f = solver.step(f, (0j, 0j))
             n += 1
         energies.append(mode_energy(f, g))
-    ref, y_ref, u_ref = _reference_energy((0.0, *TIMES))
+    ref, y_ref, u_ref = _reference_energy((0.0, *TIMES), beta, R)
     rel = np.array(energies) / ref - 1
     assert np.all(np.abs(rel) < 1e-2), rel
     # the streak itself (sign and shape of u~, not only its energy) at the last time
     u_fv = fourier_profiles(f, g)["u"]
     u_expect = np.interp(g.y_centres, y_ref, u_ref)
     assert np.abs(u_fv - u_expect).max() < 1e-2 * np.abs(u_ref).max()
-    assert energies[-1] > 1000 * energies[0]  # strong transient growth by lift-up
+    assert energies[-1] > 100 * energies[0]  # strong transient growth by lift-up in every case
     # linear regime: the non-linear transfer out of beta is negligible
     assert kinetic_energy(f, g) - energies[-1] < 1e-6 * energies[-1]

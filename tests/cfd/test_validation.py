@@ -15,6 +15,7 @@ from poiseuille_control.cfd import make_grid, run_simulation
 from poiseuille_control.cfd.coupling import EstimatorFeedback, StateFeedback, initial_fields
 from poiseuille_control.energy import reference_energy
 from poiseuille_control.linsim import simulate_estimator
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqe, lqr
 
 from ..conftest import paper_model
@@ -81,3 +82,25 @@ def test_lqg_small_amplitude_matches_the_linear_lqg(setup, tmp_path):
     linear = simulate_estimator(m, est.L_complex, cl.x_worst, 0.5, 300.0, reg.K_complex)
     ratio = data["E_mesh"].max() / data["E_mesh"][0]
     assert ratio == pytest.approx(linear["E"].max(), rel=0.02)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("beta,R", [(1.0, 2000.0), (3.0, 2500.0)])
+def test_lqr_small_amplitude_off_the_paper_point(beta, R, tmp_path):
+    """The same LQR validation at other (beta, R): gain, wall transpiration and projection are
+    not tied to the paper's wave (32 x 16 mesh: 0.5 % here)."""
+    m = build_model(FlowParameters(0.0, beta, R, 30))
+    reg = lqr(m, 128.0)
+    cl = closed_loop_bound(m, reg.K_complex)
+    grid = make_grid(32, 16, beta, stretching=2.0)
+    fields, scale = initial_fields(m, cl.x_worst, grid, reference_energy(m, cl.x_worst))
+    controller = StateFeedback(m, grid, reg.K_complex, DT, scale * cl.x_worst[m.layout.wall])
+    path = str(tmp_path / "lqr.h5")
+    run_simulation(fields, grid, R, DT, 1.3 * cl.t_max, path, controller=controller,
+                   checkpoint_every=None)
+    data, attrs = read_h5(path)
+    assert attrs["status"] == "completed"
+    i = np.argmax(data["E_mesh"])
+    assert data["E_mesh"][i] / data["E_mesh"][0] == pytest.approx(cl.theta, rel=0.01)
+    assert data["t"][i] == pytest.approx(cl.t_max, rel=0.02)
+    assert data["E_states"][i] == pytest.approx(data["E_mesh"][i], rel=3e-3)
