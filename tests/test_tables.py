@@ -6,6 +6,7 @@ import pytest
 
 from poiseuille_control.energy import base_flow_energy
 from poiseuille_control.tables import (
+    case_differences,
     comparison_rows,
     exceeds,
     flatten,
@@ -59,6 +60,30 @@ def test_uncertainty_columns_and_the_exceeds_verdict():
     md = to_markdown(rows, "T", notes="a note")
     assert "| `a` | 2 | 2.5 | +25.000 % | 0.1 | 0.2 | 0.3 | 0.05 | yes |" in md
     assert md.endswith("\na note\n")
+
+
+def test_a_run_of_another_case_is_not_compared_with_the_paper(published, tmp_path):
+    """The published numbers are the paper's case's: a run at another (alpha, beta, R) or
+    other weights (r, s) gets its values and the paper's beside them, but no relative error
+    and no verdict, and a note naming what differs."""
+    case, weights = dict(published["case"]), dict(published["weights"])
+    del case["N"]  # a discretisation, not the case
+    assert case_differences(published, case, weights) == []
+    assert case_differences(published, case | {"beta": 1.5}, weights | {"r": 64}) == [
+        "β = 1.5 (paper: 2.044)", "r = 64 (paper: 128)"]
+    off_case = case_differences(published, case | {"reynolds": 3000.0}, weights)
+    rows = comparison_rows({"a": 2.0, "b": 3.0}, {"a": 2.5, "b": 3.0},
+                           {"a": {"grid": 0.1, "dt": 0.2, "total": 0.3}}, off_case=off_case)
+    assert [row["paper"] for row in rows] == [2.0, 3.0]
+    assert all(math.isnan(row["rel_error"]) and row["exceeds"] == "n/a" for row in rows)
+    write_table(rows, tmp_path / "t.csv", tmp_path / "t.md", "T", "a note", off_case=off_case)
+    md = (tmp_path / "t.md").read_text()
+    assert "| `a` | 2 | 2.5 | n/a |" in md
+    assert md.endswith("\n**Not the paper's case** (R = 3000 (paper: 5000)): the paper column is "
+                       "the published value for the paper's case, so no relative error is "
+                       "given.\n\na note\n")
+    paper_run = comparison_rows({"a": 2.0}, {"a": 2.5}, off_case=[])
+    assert paper_run[0]["rel_error"] == 0.25
 
 
 def test_half_a_unit_in_the_last_printed_digit():

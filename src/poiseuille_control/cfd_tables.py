@@ -15,7 +15,7 @@ production run and :func:`.runnames.study_input` names the study members.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -154,10 +154,12 @@ def table3_values(published: Mapping, runs: Mapping[str, str], window: float
     return paper, reproduced, uncertainty
 
 
-def table3_rows(published: Mapping, runs: Mapping[str, str], window: float) -> list[dict]:
-    """Table 3 rows: paper, reproduced, its uncertainty and whether the gap exceeds it."""
+def table3_rows(published: Mapping, runs: Mapping[str, str], window: float,
+                off_case: Sequence[str] = ()) -> list[dict]:
+    """Table 3 rows: paper, reproduced, its uncertainty and whether the gap exceeds it (not
+    for a run of another case, ``off_case``: tables.case_differences)."""
     paper, reproduced, uncertainty = table3_values(published, runs, window)
-    return comparison_rows(paper, reproduced, uncertainty)
+    return comparison_rows(paper, reproduced, uncertainty, off_case)
 
 
 TABLE3_NOTES = (

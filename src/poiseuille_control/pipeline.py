@@ -10,7 +10,7 @@ own (and tested) without Snakemake.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -33,8 +33,10 @@ from .modes import modal_analysis
 from .readings import reading_rows, readings_markdown
 from .synthesis import lqe, lqr
 from .tables import (
+    case_differences,
     comparison_rows,
     load_published,
+    off_case_note,
     table1_values,
     table2_values,
     text_rows,
@@ -187,19 +189,29 @@ def _published(path: str) -> dict:
 
 
 def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str,
-                 csv_path: str, md_path: str) -> None:
-    """Table 1 from the bound and linear-simulation artefacts."""
-    rows = comparison_rows(_published(published)["table1"],
-                           table1_values(ol_bound, lqr_bound, ol_sim, lqr_sim))
-    write_table(rows, csv_path, md_path, "Table 1: diachronic transient energy bound θ")
+                 csv_path: str, md_path: str, case: Mapping[str, float],
+                 weights: Mapping[str, float]) -> None:
+    """Table 1 from the bound and linear-simulation artefacts (``case`` and ``weights``: the
+    run's, to tell the paper's case from another, tables.case_differences)."""
+    paper = _published(published)
+    off_case = case_differences(paper, case, weights)
+    rows = comparison_rows(paper["table1"], table1_values(ol_bound, lqr_bound, ol_sim, lqr_sim),
+                           off_case=off_case)
+    write_table(rows, csv_path, md_path, "Table 1: diachronic transient energy bound θ",
+                off_case=off_case)
 
 
 def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_sim: str,
-                 csv_path: str, md_path: str, estimate: str = "E_est") -> None:
+                 csv_path: str, md_path: str, case: Mapping[str, float],
+                 weights: Mapping[str, float], estimate: str = "E_est") -> None:
     """Table 2 from the linear-simulation artefacts."""
-    rows = comparison_rows(_published(published)["table2"],
-                           table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate))
-    write_table(rows, csv_path, md_path, "Table 2: θ and θ_Est by linear simulation")
+    paper = _published(published)
+    off_case = case_differences(paper, case, weights)
+    rows = comparison_rows(paper["table2"],
+                           table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate),
+                           off_case=off_case)
+    write_table(rows, csv_path, md_path, "Table 2: θ and θ_Est by linear simulation",
+                off_case=off_case)
 
 
 def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: float,
@@ -207,13 +219,17 @@ def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: fl
                           process_noise: str, dt: float, t_end: float, discretisation: str,
                           measurement: str, theta_est: str) -> None:
     """Table 2's estimator entries for every discretisation and reading (docs/lqe_readings.md)."""
-    rows = reading_rows(_published(published)["table2"], FlowParameters(alpha, beta, reynolds,
-                        int(N)), r, s, process_noise, dt, t_end,
+    paper = _published(published)
+    off_case = case_differences(paper, {"alpha": alpha, "beta": beta, "reynolds": reynolds},
+                                {"r": r, "s": s})
+    rows = reading_rows(paper["table2"], FlowParameters(alpha, beta, reynolds, int(N)), r, s,
+                        process_noise, dt, t_end,
                         {"discretisation": discretisation, "measurement": measurement,
-                         "theta_est": theta_est})
+                         "theta_est": theta_est}, off_case=off_case)
     write_text(csv_path, to_csv(rows))
     write_text(md_path, readings_markdown(
-        rows, "Table 2 estimator entries under each reading (linear simulation)"))
+        rows, "Table 2 estimator entries under each reading (linear simulation)",
+        off_case_note(off_case)))
 
 
 def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
@@ -230,13 +246,15 @@ def modes_stage(model_path: str, bound_path: str, output: str, n_modes: int,
 
 
 def table3_stage(published: str, csv_path: str, md_path: str, window: float,
-                 **runs: str) -> None:
+                 case: Mapping[str, float], weights: Mapping[str, float], **runs: str) -> None:
     """Table 3 from the CFD runs: max over t < window of E and E_est, the instability onset,
     each with its discretisation uncertainty from the grid and time-step studies (``runs``
     named as in cfd_tables)."""
-    rows = table3_rows(_published(published), runs, window)
+    paper = _published(published)
+    off_case = case_differences(paper, case, weights)
+    rows = table3_rows(paper, runs, window, off_case)
     write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
-                f"{window:g}", notes=table3_notes(window))
+                f"{window:g}", notes=table3_notes(window), off_case=off_case)
 
 
 def cfd_convergence_stage(csv_path: str, md_path: str, window: float, **runs: str) -> None:
@@ -272,9 +290,13 @@ def lqe_sweep_stage(model_path: str, bound_path: str, output: str, s_values: Seq
 
 
 def text_table_stage(published: str, csv_path: str, md_path: str, window: float,
+                     case: Mapping[str, float], weights: Mapping[str, float],
                      s: float | None = None, process_noise: str | None = None,
                      **artefacts: str) -> None:
     """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals,
     where the chosen s sits in the s-sweep)."""
-    rows = text_rows(_published(published), text_values(artefacts, window, s, process_noise))
-    write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics")
+    paper = _published(published)
+    off_case = case_differences(paper, case, weights)
+    rows = text_rows(paper, text_values(artefacts, window, s, process_noise), off_case)
+    write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics",
+                off_case=off_case)

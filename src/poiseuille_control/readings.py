@@ -66,8 +66,10 @@ def estimator_entries(params: FlowParameters, discretisation: str, measurement: 
 def reading_rows(published: Mapping[str, float], params: FlowParameters, r: float, s: float,
                  process_noise: str, dt: float, t_end: float, adopted: Mapping[str, str],
                  discretisations: Sequence[str] = DISCRETISATIONS,
-                 measurements: Sequence[str] = tuple(MEASUREMENTS)) -> list[dict]:
-    """One row per (discretisation, measurement, theta_Est definition, quantity)."""
+                 measurements: Sequence[str] = tuple(MEASUREMENTS),
+                 off_case: Sequence[str] = ()) -> list[dict]:
+    """One row per (discretisation, measurement, theta_Est definition, quantity); no relative
+    error for a run of another case (``off_case``: tables.case_differences)."""
     rows = []
     for discretisation in discretisations:
         for measurement in measurements:
@@ -85,12 +87,13 @@ def reading_rows(published: Mapping[str, float], params: FlowParameters, r: floa
                     "measurement": measurement, "theta_est": definition,
                     "default": "yes" if is_default else "",
                     "paper": paper, "reproduced": value,
-                    "rel_error": (value - paper) / paper if math.isfinite(value) else math.nan,
+                    "rel_error": ((value - paper) / paper if math.isfinite(value) and not off_case
+                                  else math.nan),
                 })
     return rows
 
 
-def readings_markdown(rows: list[dict], title: str) -> str:
+def readings_markdown(rows: list[dict], title: str, notes: str = "") -> str:
     body = [[f"`{row['quantity']}`", row["discretisation"], row["measurement"],
              row["theta_est"], row["default"], f"{row['paper']:.6g}", f"{row['reproduced']:.6g}",
              "n/a" if np.isnan(row["rel_error"]) else f"{100 * row['rel_error']:+.2f} %"]
@@ -100,4 +103,4 @@ def readings_markdown(rows: list[dict], title: str) -> str:
          "reproduced", "rel. error"], body, "lllllrrr")
     legend = [f"- `{k}`: {v[2]}" for k, v in MEASUREMENTS.items()]
     legend += [f"- θ_Est as `{k}`: {v}" for k, v in THETA_EST_DEFINITIONS.items()]
-    return "\n".join(lines + [""] + legend) + "\n"
+    return "\n".join(lines + [""] + legend + ([""] + [notes.rstrip("\n")] if notes else [])) + "\n"

@@ -1,7 +1,9 @@
 """Tables 1-3: published against reproduced values, as CSV and Markdown.
 
 Every reproduced number is read from a workflow artefact; the paper column comes from
-``published.yaml``.  rel_error = (reproduced - paper) / paper.
+``published.yaml``.  rel_error = (reproduced - paper) / paper, given only for the paper's own
+case and weights (:func:`case_differences`): for any other, the published numbers are not a
+reference and the tables say so.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ COLUMNS = ("quantity", "paper", "reproduced", "rel_error", "reading")
 # Table 3: the discretisation uncertainty of each reproduced value, from the
 # grid and time-step studies (cfd_tables), and whether |reproduced - paper| exceeds it.
 UNCERTAINTY_COLUMNS = ("u_grid", "u_dt", "u_total", "paper_rounding", "exceeds")
+# what makes a run the paper's: its case (section 3) and its weights (sections 6.1, 6.2)
+CASE_PARAMETERS = {"case": {"alpha": "α", "beta": "β", "reynolds": "R"},
+                   "weights": {"r": "r", "s": "s"}}
 
 
 class PrintedFloat(float):
@@ -127,25 +132,51 @@ def exceeds(reproduced: float, paper: float, uncertainty: float) -> str:
     return "yes" if abs(reproduced - paper) > uncertainty else "no"
 
 
+def case_differences(published: Mapping, case: Mapping[str, float],
+                     weights: Mapping[str, float]) -> list[str]:
+    """Where this run's case (alpha, beta, R) and weights (r, s) are not the paper's
+    (published.yaml ``case`` and ``weights``), as 'β = 1.5 (paper: 2.044)'; empty for the
+    paper's own run, the only one its published numbers are a reference for."""
+    given = {"case": case, "weights": weights}
+    return [f"{symbol} = {float(given[section][key]):g} "
+            f"(paper: {float(published[section][key]):g})"
+            for section, symbols in CASE_PARAMETERS.items() for key, symbol in symbols.items()
+            if not math.isclose(float(given[section][key]), float(published[section][key]),
+                                rel_tol=1e-12)]
+
+
+def off_case_note(differences: Sequence[str]) -> str:
+    """The line a table of another case carries ('' for the paper's case)."""
+    if not differences:
+        return ""
+    return (f"**Not the paper's case** ({', '.join(differences)}): the paper column is the "
+            "published value for the paper's case, so no relative error is given.\n")
+
+
 def comparison_rows(published: Mapping, reproduced: Mapping[str, float],
-                    uncertainty: Mapping[str, Mapping[str, float]] | None = None) -> list[dict]:
+                    uncertainty: Mapping[str, Mapping[str, float]] | None = None,
+                    off_case: Sequence[str] = ()) -> list[dict]:
     """One row per published quantity, in the paper's order; missing reproductions are NaN.
 
     With ``uncertainty`` ({quantity: {'grid': u, 'dt': u, 'total': u}}, missing = NaN) each row
     also has the UNCERTAINTY_COLUMNS: the paper's own rounding (half a unit in its last printed
     digit, :func:`half_unit`) and whether the gap exceeds u_total and that rounding together.
+    With ``off_case`` (:func:`case_differences` of a run that is not the paper's), the rows have
+    no relative error and no verdict.
     """
     rows = []
     for quantity, printed in flatten(published).items():
         value = float(reproduced.get(quantity, math.nan))
         paper = float(printed)
-        rel = (value - paper) / paper if paper != 0 and math.isfinite(value) else math.nan
+        comparable = paper != 0 and math.isfinite(value) and not off_case
+        rel = (value - paper) / paper if comparable else math.nan
         row = {"quantity": quantity, "paper": paper, "reproduced": value, "rel_error": rel}
         if uncertainty is not None:
             u = uncertainty.get(quantity, {})
             row |= {f"u_{part}": float(u.get(part, math.nan)) for part in ("grid", "dt", "total")}
             row["paper_rounding"] = half_unit(printed)
-            row["exceeds"] = exceeds(value, paper, row["u_total"] + row["paper_rounding"])
+            row["exceeds"] = ("n/a" if off_case else
+                              exceeds(value, paper, row["u_total"] + row["paper_rounding"]))
         rows.append(row | {"reading": reading_of(quantity)})
     return rows
 
@@ -219,9 +250,10 @@ def to_markdown(rows: list[dict], title: str, notes: str = "") -> str:
 
 
 def write_table(rows: list[dict], csv_path: str | os.PathLike, md_path: str | os.PathLike,
-                title: str, notes: str = "") -> None:
-    """Write both forms atomically."""
+                title: str, notes: str = "", off_case: Sequence[str] = ()) -> None:
+    """Write both forms atomically; ``off_case`` (:func:`case_differences`) heads the notes."""
     write_text(csv_path, to_csv(rows))
+    notes = "\n".join(filter(None, [off_case_note(off_case), notes]))
     write_text(md_path, to_markdown(rows, title, notes))
 
 
@@ -324,11 +356,12 @@ def text_values(artefacts: Mapping[str, str], window: float, s: float | None = N
     return values
 
 
-def text_rows(published: Mapping, values: Mapping[str, float]) -> list[dict]:
+def text_rows(published: Mapping, values: Mapping[str, float],
+              off_case: Sequence[str] = ()) -> list[dict]:
     """Rows for :func:`text_values`: published ones first, then the extra diagnostics."""
     paper = {f"text.{k}": v for k, v in published["text"].items()}
     paper |= {f"nonlinear_text.{k}": v for k, v in published["nonlinear_text"].items()}
-    rows = comparison_rows(paper, values)
+    rows = comparison_rows(paper, values, off_case=off_case)
     for key, value in values.items():
         if key.startswith("extra."):
             rows.append({"quantity": key, "paper": math.nan, "reproduced": float(value),

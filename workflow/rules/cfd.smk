@@ -107,6 +107,8 @@ rule table3:
         "report_cfd"
     params:
         stage="table3_stage",
+        case=CASE,
+        weights=WEIGHTS,
         window=CFD["table_window"],
     script:
         "../scripts/stage.py"

@@ -49,6 +49,7 @@ def scaled(request):
 
 RESULTS = "results"
 CASE = config["case"]
+WEIGHTS = {"r": config["lqr"]["r"], "s": config["lqe"]["s"]}  # with CASE: the paper's run?
 N_PROD = config["N"]["production"]
 LQE_KIND = config["lqe"]["process_noise"]
 LQE_KINDS = sorted({LQE_KIND, config["lqe"]["compare_with"]})

@@ -21,6 +21,8 @@ rule table1:
         "report_linear"
     params:
         stage="table1_stage",
+        case=CASE,
+        weights=WEIGHTS,
     script:
         "../scripts/stage.py"
 
@@ -45,6 +47,8 @@ rule table2:
         "report_linear"
     params:
         stage="table2_stage",
+        case=CASE,
+        weights=WEIGHTS,
         estimate=config["lqe"].get("theta_est", "E_est"),
     script:
         "../scripts/stage.py"
@@ -109,6 +113,8 @@ rule table_text:
         "report_cfd"
     params:
         stage="text_table_stage",
+        case=CASE,
+        weights=WEIGHTS,
         window=config["cfd"]["table_window"],
         s=config["lqe"]["s"],
         process_noise=LQE_KIND,
