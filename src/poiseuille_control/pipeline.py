@@ -184,8 +184,12 @@ def linsim_estimator_stage(model_path: str, lqe_path: str, bound_path: str, outp
                                       "system": "lqg" if K is not None else "open-loop-lqe"})
 
 
-def _published(path: str) -> dict:
-    return load_published(Path(path).read_text())
+def _published(path: str, case: Mapping[str, float], weights: Mapping[str, float]
+               ) -> tuple[dict, list[str]]:
+    """published.yaml, and where this run's case and weights differ from the paper's
+    (tables.case_differences: no relative errors then)."""
+    paper = load_published(Path(path).read_text())
+    return paper, case_differences(paper, case, weights)
 
 
 def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr_sim: str,
@@ -193,8 +197,7 @@ def table1_stage(published: str, ol_bound: str, lqr_bound: str, ol_sim: str, lqr
                  weights: Mapping[str, float]) -> None:
     """Table 1 from the bound and linear-simulation artefacts (``case`` and ``weights``: the
     run's, to tell the paper's case from another, tables.case_differences)."""
-    paper = _published(published)
-    off_case = case_differences(paper, case, weights)
+    paper, off_case = _published(published, case, weights)
     rows = comparison_rows(paper["table1"], table1_values(ol_bound, lqr_bound, ol_sim, lqr_sim),
                            off_case=off_case)
     write_table(rows, csv_path, md_path, "Table 1: diachronic transient energy bound θ",
@@ -205,8 +208,7 @@ def table2_stage(published: str, ol_sim: str, lqr_sim: str, lqe_sim: str, lqg_si
                  csv_path: str, md_path: str, case: Mapping[str, float],
                  weights: Mapping[str, float], estimate: str = "E_est") -> None:
     """Table 2 from the linear-simulation artefacts."""
-    paper = _published(published)
-    off_case = case_differences(paper, case, weights)
+    paper, off_case = _published(published, case, weights)
     rows = comparison_rows(paper["table2"],
                            table2_values(ol_sim, lqr_sim, lqe_sim, lqg_sim, estimate),
                            off_case=off_case)
@@ -219,9 +221,8 @@ def table2_readings_stage(published: str, csv_path: str, md_path: str, alpha: fl
                           process_noise: str, dt: float, t_end: float, discretisation: str,
                           measurement: str, theta_est: str) -> None:
     """Table 2's estimator entries for every discretisation and reading (docs/lqe_readings.md)."""
-    paper = _published(published)
-    off_case = case_differences(paper, {"alpha": alpha, "beta": beta, "reynolds": reynolds},
-                                {"r": r, "s": s})
+    paper, off_case = _published(published, {"alpha": alpha, "beta": beta,
+                                             "reynolds": reynolds}, {"r": r, "s": s})
     rows = reading_rows(paper["table2"], FlowParameters(alpha, beta, reynolds, int(N)), r, s,
                         process_noise, dt, t_end,
                         {"discretisation": discretisation, "measurement": measurement,
@@ -250,8 +251,7 @@ def table3_stage(published: str, csv_path: str, md_path: str, window: float,
     """Table 3 from the CFD runs: max over t < window of E and E_est, the instability onset,
     each with its discretisation uncertainty from the grid and time-step studies (``runs``
     named as in cfd_tables)."""
-    paper = _published(published)
-    off_case = case_differences(paper, case, weights)
+    paper, off_case = _published(published, case, weights)
     rows = table3_rows(paper, runs, window, off_case)
     write_table(rows, csv_path, md_path, "Table 3: non-linear simulations, max over t < "
                 f"{window:g}", notes=table3_notes(window), off_case=off_case)
@@ -295,8 +295,7 @@ def text_table_stage(published: str, csv_path: str, md_path: str, window: float,
                      **artefacts: str) -> None:
     """Numbers quoted in the paper's text, and extra diagnostics (θ_Error, poles, residuals,
     where the chosen s sits in the s-sweep)."""
-    paper = _published(published)
-    off_case = case_differences(paper, case, weights)
+    paper, off_case = _published(published, case, weights)
     rows = text_rows(paper, text_values(artefacts, window, s, process_noise), off_case)
     write_table(rows, csv_path, md_path, "Numbers quoted in the text, and diagnostics",
                 off_case=off_case)
