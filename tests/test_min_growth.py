@@ -3,10 +3,12 @@ improves, and no gain beats the unavoidable initial growth rate."""
 
 from __future__ import annotations
 
+import math
 from functools import cache
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 
 from poiseuille_control import min_growth as mg
 from poiseuille_control.bounds import closed_loop_bound, flow_bound
@@ -99,6 +101,23 @@ def test_refinement_reaches_the_brute_force_optimum_of_a_two_state_system():
     refined = mg.refine_gain(A, B, start)
     assert refined.theta <= refined.theta_start
     assert refined.theta <= best[0] * (1 + 1e-6)
+
+
+def test_a_refinement_beyond_the_input_cap_is_not_kept():
+    """The kept gain needs at most MAX_EFFORT times the LQ gain's peak input.  Here the
+    refinement lowers theta from 12.5 to 7.7 only with 2.6 times the LQ gain's input, so the
+    LQ gain itself is kept; with a cap of 3 the refinement is."""
+    A, B = random_system(1)
+    K_lq = B.conj().T @ sla.solve_continuous_are(A, B, np.eye(4), np.eye(1))
+    design = mg._growth_design(A, B, K_lq, 4, None, math.inf, lambda K: K, ("lq",))
+    assert design.refined_peak_input["lq"] > mg.MAX_EFFORT * design.peak_input_lq
+    assert design.start == mg.NO_REFINEMENT
+    np.testing.assert_array_equal(design.gain, K_lq)
+    assert (design.theta, design.peak_input) == (design.theta_lq, design.peak_input_lq)
+    loose = mg._growth_design(A, B, K_lq, 4, None, math.inf, lambda K: K, ("lq",),
+                              max_effort=3.0)
+    assert loose.start == "lq" and loose.theta == loose.refined["lq"] < design.theta
+    assert loose.peak_input <= 3.0 * loose.peak_input_lq
 
 
 @pytest.mark.parametrize("seed", range(3))

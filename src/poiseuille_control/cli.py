@@ -284,9 +284,13 @@ def _min_growth(args: argparse.Namespace) -> dict:
 
 
 def _min_growth_text(result: dict) -> list[str]:
+    from .min_growth import NO_REFINEMENT  # loaded already: the design ran
+
     lq = "lqe" if result["system"] == "estimator" else "lqr"
+    origin = (f"the {lq.upper()} gain: no refinement within the input cap"
+              if result["start"] == NO_REFINEMENT else f"from the {result['start']} gain")
     return [f"theta = {result['theta']:.6f} at t_max = {result['t_max']:.4f} "
-            f"(from the {result['start']} gain), peak input {result['peak_input']:.4g}",
+            f"({origin}), peak input {result['peak_input']:.4g}",
             f"{lq.upper()}: theta = {result[f'theta_{lq}']:.6f}, "
             f"peak input {result[f'peak_input_{lq}']:.4g}",
             f"LMI (order {result['order']}): gamma = {result['gamma']:.6g}, true theta "

@@ -500,8 +500,9 @@ class GrowthDesign:
     for the worst unit-energy initial state, computed as a diachronic bound of the output.
     The gain kept is the lowest theta among the refinements whose peak input is at most
     ``max_effort`` times the LQ gain's (a high-gain loop is not a usable controller: it needs
-    the input and it stiffens the loop); ``refined`` and ``refined_peak_input`` hold every
-    refinement, kept or not.
+    the input and it stiffens the loop); if none is, the LQ gain itself is kept and ``start``
+    is NO_REFINEMENT.  ``refined`` and ``refined_peak_input`` hold every refinement, kept or
+    not.
     """
 
     gain: NDArray[np.complex128]
@@ -524,6 +525,7 @@ class GrowthDesign:
 
 START_GAINS = ("lq", "lmi")
 MAX_EFFORT = 2.0  # the kept gain needs at most this times the LQ gain's peak input
+NO_REFINEMENT = "none"  # GrowthDesign.start when every refinement needs more input than that
 
 
 def _design(A: NDArray, B: NDArray, K_lq: NDArray, order: int, input_bound: float | None,
@@ -564,10 +566,14 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
                                                   starts, max_rounds)
     peak_lq = output_peak(A - B @ K_lq, K_lq)[0]
     peaks = {name: output_peak(A - B @ ref.K, ref.K)[0] for name, ref in refined.items()}
-    usable = [name for name in refined if peaks[name] <= max_effort * peak_lq] or ["lq"]
-    start = min(usable, key=lambda name: refined[name].theta)
-    best = refined[start]
-    theta_lq, _ = growth(A - B @ K_lq)
+    theta_lq, t_max_lq = growth(A - B @ K_lq)
+    usable = [name for name in refined if peaks[name] <= max_effort * peak_lq]
+    if usable:
+        start = min(usable, key=lambda name: refined[name].theta)
+        K, theta, t_max, peak = (refined[start].K, refined[start].theta, refined[start].t_max,
+                                 peaks[start])
+    else:
+        start, K, theta, t_max, peak = NO_REFINEMENT, K_lq, theta_lq, t_max_lq, peak_lq
     theta_lmi = math.nan
     if certificate is not None:
         try:
@@ -575,8 +581,7 @@ def _growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
         except UnstableSystemError:
             theta_lmi = math.inf
     return GrowthDesign(
-        gain=to_paper(best.K), theta=best.theta, t_max=best.t_max,
-        peak_input=peaks[start], start=start,
+        gain=to_paper(K), theta=theta, t_max=t_max, peak_input=peak, start=start,
         refined={name: ref.theta for name, ref in refined.items()},
         refined_peak_input=peaks, max_effort=max_effort,
         gamma=certificate.gamma if certificate is not None else math.nan,
