@@ -103,6 +103,7 @@ def test_refinement_reaches_the_brute_force_optimum_of_a_two_state_system():
     assert refined.theta <= best[0] * (1 + 1e-6)
 
 
+@pytest.mark.slow  # two designs (about 3 s): `make test` only
 def test_a_refinement_beyond_the_input_cap_is_not_kept():
     """The kept gain needs at most MAX_EFFORT times the LQ gain's peak input.  Here the
     refinement lowers theta from 12.5 to 7.7 only with 2.6 times the LQ gain's input, so the

@@ -25,8 +25,10 @@ from poiseuille_control.cfd import (
 
 AMP = 1e-6
 TIMES = (50.0, 100.0, 200.0)
-# the paper's point, a longer wave at a lower R and a shorter one at a higher R
-CASES = [(2.044, 5000.0), (1.0, 2000.0), (4.0, 10000.0)]
+# the paper's point, then a longer wave at a lower R and a shorter one at a higher R
+# (`make test` only: 2 s each)
+CASES = [(2.044, 5000.0), pytest.param(1.0, 2000.0, marks=pytest.mark.slow),
+         pytest.param(4.0, 10000.0, marks=pytest.mark.slow)]
 
 
 def _reference_energy(times, beta, R, n=200):
