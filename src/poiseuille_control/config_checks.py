@@ -61,6 +61,7 @@ def check_config(cfg: Mapping[str, Any], root: str | Path) -> None:
     root = Path(root)
     check_finite(cfg)
     check_schema(cfg, load_schema(root))
+    check_case(cfg["case"])
     published = check_published(cfg["published"], root)
     check_table_runs(cfg["cfd"]["runs"], published)
     check_times(cfg)
@@ -103,6 +104,13 @@ def check_published(path: str, root: Path) -> dict:
     if not Path(path).is_file():
         raise ConfigError("published", f"{path!r} does not exist")
     return load_yaml(path)
+
+
+def check_case(case: Mapping[str, float]) -> None:
+    """A wave: alpha = beta = 0 is the mean flow, which no stage models (k^2 = 0, section 3)."""
+    if case["alpha"] == 0 and case["beta"] == 0:
+        raise ConfigError("case", "alpha = beta = 0 is no wave (k^2 = alpha^2 + beta^2 = 0): "
+                          "give alpha or beta a non-zero value")
 
 
 def whole_multiple(a: float, b: float) -> bool:
