@@ -26,8 +26,8 @@ def test_failed_figure_write_leaves_no_temporary_file(tmp_path, monkeypatch):
     fig, _ = titled_figure("fig17")
     with pytest.raises(OSError, match="No space left"):
         save(fig, tmp_path / "fig17")
-    left = sorted(p.name for p in tmp_path.iterdir())
-    assert left in ([], ["fig17.png"]), left  # no temporary file, no PDF (the PNG is whole)
+    # no temporary file and no PDF; the PNG, written after the PDF, was never started
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
 def test_failed_text_write_keeps_the_old_text(tmp_path, monkeypatch):

@@ -103,4 +103,5 @@ def readings_markdown(rows: list[dict], title: str, notes: str = "") -> str:
          "reproduced", "rel. error"], body, "lllllrrr")
     legend = [f"- `{k}`: {v[2]}" for k, v in MEASUREMENTS.items()]
     legend += [f"- θ_Est as `{k}`: {v}" for k, v in THETA_EST_DEFINITIONS.items()]
-    return "\n".join(lines + [""] + legend + ([""] + [notes.rstrip("\n")] if notes else [])) + "\n"
+    tail = ["", notes.rstrip("\n")] if notes else []
+    return "\n".join(lines + [""] + legend + tail) + "\n"
