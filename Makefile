@@ -15,11 +15,13 @@ CORES  ?= all
 # Single-threaded BLAS/OpenMP for reproducible, non-oversubscribed test runs.
 THREAD_ENV := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
-.PHONY: help install test test-fast verify paper quick readme studies studies-quick lint bench lock clean-results clean-venv
+.PHONY: help install test test-fast test-workflow verify paper quick readme studies studies-quick lint bench lock clean-results clean-venv
 
 help:
-	@echo "make test           install .venv (if needed) and run the test suite (both cores)"
-	@echo "make test-fast      the tests without the workflow runs and the slowest numerics (edit loop)"
+	@echo "make test           install .venv (if needed) and run the tests of every stage, with the"
+	@echo "                    workflow's wiring on a few targets (both cores, about 3 min)"
+	@echo "make test-fast      the same without any workflow run and the slowest numerics (edit loop)"
+	@echo "make test-workflow  the whole-workflow runs: quick paper, studies, faults, SLURM (CI runs it)"
 	@echo "make paper          run the full workflow (config/config.yaml) into results/"
 	@echo "make quick          run the reduced workflow (config/quick.yaml)"
 	@echo "make readme         make paper, then copy its tables into docs/results.md"
@@ -51,10 +53,15 @@ $(STAMP): environment.lock pyproject.toml
 PYTEST := $(THREAD_ENV) $(BIN)/python -m pytest -n auto --dist loadgroup
 
 test: $(STAMP)
-	$(PYTEST)
+	$(PYTEST) -m "not full_run"
 
 test-fast: $(STAMP)
 	$(PYTEST) -m "not e2e and not slow"
+
+# What `make test` leaves out: every table and figure of the quick workflow and what a change
+# reruns, the studies, the fault cases and the SLURM check (docs/performance.md says why).
+test-workflow: $(STAMP)
+	$(PYTEST) -m full_run
 
 # Every run ends with the verify pass: damage a rerun cannot see (bytes changed with the
 # modification time kept, an intermediate gone) is found here (docs/faults.md).

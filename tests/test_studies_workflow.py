@@ -16,7 +16,7 @@ from poiseuille_control.artefacts import read_h5
 
 from .test_workflow import SNAKEMAKE, copy_workflow, planned_rules, with_config
 
-pytestmark = pytest.mark.e2e
+pytestmark = [pytest.mark.e2e, pytest.mark.full_run]
 
 STUDY_RULES = {"study_map_resolution", "growth_map_chunk", "control_map_chunk", "growth_map",
                "control_map", "scaling_chunk", "reynolds_scaling", "robustness_resolution",

@@ -14,7 +14,8 @@ import pytest
 SCRIPT = Path(__file__).with_name("run-local-slurm.sh")
 WANTED = os.environ.get("CI") == "true" or os.environ.get("POISEUILLE_SLURM_TEST") == "1"
 
-pytestmark = pytest.mark.e2e  # a workflow run: starts first under xdist, not in `make test-fast`
+# a workflow run: starts first under xdist; `make test-workflow` and CI, not `make test`
+pytestmark = [pytest.mark.e2e, pytest.mark.full_run]
 
 
 @pytest.mark.skipif(not WANTED, reason="set POISEUILLE_SLURM_TEST=1 (CI sets CI=true)")

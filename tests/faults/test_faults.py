@@ -30,7 +30,7 @@ from poiseuille_control.h5store import MARK
 
 from ..test_workflow import SNAKEMAKE, copy_workflow
 
-pytestmark = pytest.mark.e2e
+pytestmark = [pytest.mark.e2e, pytest.mark.full_run]
 
 HOOKS = Path(__file__).with_name("hooks")
 MODEL = "results/models/N24.h5"
