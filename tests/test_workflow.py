@@ -101,7 +101,8 @@ def test_a_copy_with_nothing_beside_it_builds_a_target_and_only_what_it_needs(wi
     it depends on, each of them once."""
     work, ran = wired
     assert ran == dict.fromkeys(TARGET_RULES, 1)
-    rows = {r["quantity"]: r for r in csv.DictReader(open(work / "results/tables/table1.csv"))}
+    table1 = (work / "results/tables/table1.csv").read_text().splitlines()
+    rows = {r["quantity"]: r for r in csv.DictReader(table1)}
     assert float(rows["eigensystem.ol"]["reproduced"]) == pytest.approx(
         published["table1"]["eigensystem"]["ol"], rel=1e-3)
     for figure in ("fig05", "fig18"):
