@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-RULE_FILES = ("axes", "artefacts", "plots", "config_checks", "runnames")
+RULE_FILES = ("axes", "artefacts", "plots", "config_checks", "runnames", "stage_code")
 CASES = {
     # what the rule files import, and what they must not
     "rule files": (RULE_FILES, ("scipy", "matplotlib", "poiseuille_control.model")),

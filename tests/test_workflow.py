@@ -11,6 +11,7 @@ that the workflow leaves every tracked file as it was.
 from __future__ import annotations
 
 import csv
+import os
 import re
 import shutil
 import subprocess
@@ -50,12 +51,13 @@ def copy_workflow(root: Path) -> Path:
 
 
 def snakemake(
-    work: Path, *args: str, config: str = "config/quick.yaml"
+    work: Path, *args: str, config: str = "config/quick.yaml", env: dict | None = None
 ) -> subprocess.CompletedProcess:
     return subprocess.run(
         # --configfile takes several values, so it goes last: a target after it is a file
         [str(SNAKEMAKE), *args, "--cores", "2", "--configfile", config],
         cwd=work, capture_output=True, text=True, timeout=900,
+        env=None if env is None else os.environ | env,
     )
 
 
@@ -125,6 +127,21 @@ def test_a_rerun_plans_nothing_and_a_weight_change_only_its_dependants(wired):
     config = with_config(work, lambda c: c["lqr"].__setitem__("r", 100.0))
     rules = set(planned_rules(snakemake(work, "-n", *TARGETS, config=config)))
     assert rules == TARGET_RULES - {"model", "open_loop_bound", "linsim_open_loop", "lqe"}
+
+
+def test_an_edit_of_the_library_reruns_only_the_stages_that_run_it(wired):
+    """Snakemake's code trigger sees only stage.py; params.code (stage_code) sees the
+    library. Here the copy's own package is the one the rule files read."""
+    work, _ = wired
+    library = {"PYTHONPATH": str(work / "src")}
+    tables = work / "src/poiseuille_control/tables.py"
+    text = tables.read_text()
+    try:
+        tables.write_text(text + "\nEDITED = True\n")
+        assert set(planned_rules(snakemake(work, "-n", *TARGETS, env=library))) == {"table1"}
+    finally:
+        tables.write_text(text)
+    assert planned_rules(snakemake(work, "-n", *TARGETS, env=library)) == {}
 
 
 STAGE_DRIVER = """

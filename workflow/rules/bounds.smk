@@ -16,6 +16,7 @@ rule open_loop_bound:
         mem_mb=scaled(1000),
     params:
         stage="open_loop_bound_stage",
+        code=stage_code("open_loop_bound_stage"),
         v_max=config["energy"]["v_max"],
     script:
         "../scripts/stage.py"
@@ -37,5 +38,6 @@ rule lqr_bound:
         mem_mb=scaled(1000),
     params:
         stage="closed_loop_bound_stage",
+        code=stage_code("closed_loop_bound_stage"),
     script:
         "../scripts/stage.py"

@@ -3,6 +3,7 @@
 
 CFD_RUN_PARAMS = dict(
     stage="cfd_stages.cfd_stage",
+    code=stage_code("cfd_stages.cfd_stage"),
     dt=CFD["dt"],
     t_end=CFD["t_end"],
     sample_every=CFD["sample_every"],
@@ -107,6 +108,7 @@ rule table3:
         "report_cfd"
     params:
         stage="table3_stage",
+        code=stage_code("table3_stage"),
         case=CASE,
         weights=WEIGHTS,
         window=CFD["table_window"],
@@ -132,6 +134,7 @@ rule cfd_convergence_table:
         "report_cfd"
     params:
         stage="cfd_convergence_stage",
+        code=stage_code("cfd_convergence_stage"),
         window=CFD["table_window"],
     script:
         "../scripts/stage.py"

@@ -11,6 +11,7 @@ from poiseuille_control.config_checks import (
 )
 from poiseuille_control.plots import PAPER_FIGURES, REGISTRY, STUDY_FIGURES
 from poiseuille_control.runnames import run_name, study_input
+from poiseuille_control.stage_code import stage_code
 
 # The same checks in the dry run as in the real run, before any job (config_checks).
 try:

@@ -68,6 +68,7 @@ for _name in FIGURES:
             figure_group(_name)
         params:
             stage="plots.figure_stage",
+            code=stage_code("plots.figure_stage"),
             figure=_name,
         script:
             "../scripts/stage.py"

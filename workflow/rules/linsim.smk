@@ -17,6 +17,7 @@ rule linsim_open_loop:
         mem_mb=scaled(1000),
     params:
         stage="linsim_open_loop_stage",
+        code=stage_code("linsim_open_loop_stage"),
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     script:
@@ -40,6 +41,7 @@ rule linsim_lqr:
         mem_mb=scaled(1000),
     params:
         stage="linsim_lqr_stage",
+        code=stage_code("linsim_lqr_stage"),
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end_lqr"],  # figure 11: to the plateau
     script:
@@ -63,6 +65,7 @@ rule linsim_lqe:
         mem_mb=scaled(1000),
     params:
         stage="linsim_estimator_stage",
+        code=stage_code("linsim_estimator_stage"),
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     script:
@@ -87,6 +90,7 @@ rule linsim_lqg:
         mem_mb=scaled(1000),
     params:
         stage="linsim_estimator_stage",
+        code=stage_code("linsim_estimator_stage"),
         dt=config["linsim"]["dt"],
         t_end=config["linsim"]["t_end"],
     script:

@@ -20,6 +20,7 @@ rule min_growth_design:
         mem_mb=2000,
     params:
         stage="min_growth_stages.design_stage",
+        code=stage_code("min_growth_stages.design_stage"),
         order=MG["order"],
         starts=MG["starts"],
         rounds=MG["rounds"],
@@ -40,6 +41,7 @@ rule min_growth_summary:
         f"{RESULTS}/logs/studies/min_growth_summary.log",
     params:
         stage="min_growth_stages.summary_stage",
+        code=stage_code("min_growth_stages.summary_stage"),
     script:
         "../scripts/stage.py"
 
@@ -59,6 +61,7 @@ rule min_growth_tradeoff_point:
     params:
         **MG_MODEL,
         stage="min_growth_stages.tradeoff_point_stage",
+        code=stage_code("min_growth_stages.tradeoff_point_stage"),
         N=MG["N"],
         r=lambda wc: float(wc.r),
         order=MG["order"],
@@ -84,6 +87,7 @@ rule min_growth_tradeoff:
     params:
         **MG_MODEL,
         stage="min_growth_stages.tradeoff_stage",
+        code=stage_code("min_growth_stages.tradeoff_stage"),
         N=MG["N"],
         mu_values=MG["mu"],
         order=MG["order"],
@@ -106,6 +110,7 @@ rule min_growth_convergence:
     params:
         **MG_MODEL,
         stage="min_growth_stages.convergence_stage",
+        code=stage_code("min_growth_stages.convergence_stage"),
         r=config["lqr"]["r"],
         orders=MG["orders"],
         order=MG["order"],
@@ -130,6 +135,7 @@ rule unavoidable_rate_map:
         mem_mb=1000,
     params:
         stage="min_growth_stages.unavoidable_map_stage",
+        code=stage_code("min_growth_stages.unavoidable_map_stage"),
         reynolds=MAPS["reynolds"],
         N=MG["map_N"],
         alphas=[float(a) for a in MAP_ALPHAS],
@@ -201,6 +207,7 @@ rule beyond_table3:
         f"{RESULTS}/logs/studies/beyond_table3.log",
     params:
         stage="min_growth_stages.beyond_table3_stage",
+        code=stage_code("min_growth_stages.beyond_table3_stage"),
         window=MG_CFD["t_end"],
     script:
         "../scripts/stage.py"
@@ -222,6 +229,7 @@ for _name, (_stem, _inputs) in MG_FIGURES.items():
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
             stage="plots.figure_stage",
+            code=stage_code("plots.figure_stage"),
             figure=_name,
         script:
             "../scripts/stage.py"

@@ -14,6 +14,7 @@ rule model:
         mem_mb=scaled(1000),
     params:
         stage="model_stage",
+        code=stage_code("model_stage"),
         alpha=CASE["alpha"],
         beta=CASE["beta"],
         reynolds=CASE["reynolds"],

@@ -17,6 +17,7 @@ rule modes_open_loop:
         mem_mb=scaled(1000),
     params:
         stage="modes_stage",
+        code=stage_code("modes_stage"),
         n_modes=config["modes"]["n_modes"],
     script:
         "../scripts/stage.py"
@@ -39,6 +40,7 @@ rule modes_lqr:
         mem_mb=scaled(1000),
     params:
         stage="modes_stage",
+        code=stage_code("modes_stage"),
         n_modes=config["modes"]["n_modes"],
     script:
         "../scripts/stage.py"

@@ -20,6 +20,7 @@ checkpoint response_map_resolution:
         mem_mb=1000,
     params:
         stage="response_stages.response_resolution_stage",
+        code=stage_code("response_stages.response_resolution_stage"),
         discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
@@ -45,6 +46,7 @@ rule response_map_chunk:
         mem_mb=1000,
     params:
         stage="response_stages.response_chunk_stage",
+        code=stage_code("response_stages.response_chunk_stage"),
         discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
@@ -69,6 +71,7 @@ rule response_map:
         f"{RESULTS}/logs/studies/response_map.log",
     params:
         stage="response_stages.response_map_merge_stage",
+        code=stage_code("response_stages.response_map_merge_stage"),
         discretisation=config["discretisation"],
         system="ol",
         reynolds=MAPS["reynolds"],
@@ -95,6 +98,7 @@ rule response_control_map:
         f"{RESULTS}/logs/studies/response_control_map.log",
     params:
         stage="response_stages.response_map_merge_stage",
+        code=stage_code("response_stages.response_map_merge_stage"),
         discretisation=config["discretisation"],
         system="lqr",
         r=MAPS["r"],
@@ -120,6 +124,7 @@ rule response_scaling_chunk:
         mem_mb=1000,
     params:
         stage="response_stages.response_scaling_chunk_stage",
+        code=stage_code("response_stages.response_scaling_chunk_stage"),
         discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
@@ -147,6 +152,7 @@ rule response_scaling:
         f"{RESULTS}/logs/studies/response_scaling.log",
     params:
         stage="response_stages.response_scaling_merge_stage",
+        code=stage_code("response_stages.response_scaling_merge_stage"),
         r=SCALING["r"],
         fit_reynolds=SCALING["reynolds"],
     script:
@@ -172,6 +178,7 @@ rule response_frequency:
         mem_mb=2000,
     params:
         stage="response_stages.response_frequency_stage",
+        code=stage_code("response_stages.response_frequency_stage"),
         alpha=CASE["alpha"],
         beta=CASE["beta"],
         reynolds=CASE["reynolds"],
@@ -206,6 +213,7 @@ for _name, (_stem, _inputs, _resolution) in RESPONSE_FIGURES.items():
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
             stage="plots.figure_stage",
+            code=stage_code("plots.figure_stage"),
             figure=_name,
             N=caption_N,
         script:

@@ -29,6 +29,7 @@ checkpoint study_map_resolution:
         mem_mb=1000,
     params:
         stage="study_stages.map_resolution_stage",
+        code=stage_code("study_stages.map_resolution_stage"),
         discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
@@ -54,6 +55,7 @@ rule growth_map_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
+        code=stage_code("study_stages.map_chunk_stage"),
         discretisation=config["discretisation"],
         system="ol",
         reynolds=lambda w: float(w.R),
@@ -78,6 +80,7 @@ rule control_map_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.map_chunk_stage",
+        code=stage_code("study_stages.map_chunk_stage"),
         discretisation=config["discretisation"],
         system="lqr",
         r=lambda w: float(w.r),
@@ -100,6 +103,7 @@ rule growth_map:
         f"{RESULTS}/logs/studies/growth_map.log",
     params:
         stage="study_stages.map_merge_stage",
+        code=stage_code("study_stages.map_merge_stage"),
         discretisation=config["discretisation"],
         system="ol",
         reynolds=MAPS["reynolds"],
@@ -122,6 +126,7 @@ rule control_map:
         f"{RESULTS}/logs/studies/control_map.log",
     params:
         stage="study_stages.map_merge_stage",
+        code=stage_code("study_stages.map_merge_stage"),
         discretisation=config["discretisation"],
         system="lqr",
         r=MAPS["r"],
@@ -147,6 +152,7 @@ rule scaling_chunk:
         mem_mb=1000,
     params:
         stage="study_stages.scaling_chunk_stage",
+        code=stage_code("study_stages.scaling_chunk_stage"),
         discretisation=config["discretisation"],
         system=lambda w: system_and_r(w.loop)[0],
         r=lambda w: system_and_r(w.loop)[1],
@@ -181,6 +187,7 @@ rule reynolds_scaling:
         f"{RESULTS}/logs/studies/reynolds_scaling.log",
     params:
         stage="study_stages.scaling_merge_stage",
+        code=stage_code("study_stages.scaling_merge_stage"),
         r=SCALING["r"],
         fit_reynolds=SCALING["reynolds"],
     script:
@@ -199,6 +206,7 @@ checkpoint robustness_resolution:
         mem_mb=2000,
     params:
         stage="study_stages.robustness_resolution_stage",
+        code=stage_code("study_stages.robustness_resolution_stage"),
         design=DESIGN,
         probes=sorted({min(ROBUST_R), float(ROBUST["design_reynolds"]), max(ROBUST_R)}),
         candidates=CANDIDATES,
@@ -222,6 +230,7 @@ rule robustness_design:
         mem_mb=2000,
     params:
         stage="study_stages.robustness_design_stage",
+        code=stage_code("study_stages.robustness_design_stage"),
         design=DESIGN,
         N=lambda w: int(w.N),
     script:
@@ -244,6 +253,7 @@ rule robustness_chunk:
         mem_mb=2000,
     params:
         stage="study_stages.robustness_chunk_stage",
+        code=stage_code("study_stages.robustness_chunk_stage"),
         reynolds=lambda w: float(w.R),
         dt=ROBUST["dt"],
         t_end=ROBUST["t_end"],
@@ -263,6 +273,7 @@ rule robustness:
         f"{RESULTS}/logs/studies/robustness.log",
     params:
         stage="study_stages.robustness_merge_stage",
+        code=stage_code("study_stages.robustness_merge_stage"),
         sensors=ROBUST["sensors"],
     script:
         "../scripts/stage.py"
@@ -287,6 +298,7 @@ for _name, (_inputs, _resolution) in STUDY_FIGURE_INPUTS.items():
             f"{RESULTS}/logs/studies/{_name}.log",
         params:
             stage="plots.figure_stage",
+            code=stage_code("plots.figure_stage"),
             figure=_name,
             N=caption_N,
         script:

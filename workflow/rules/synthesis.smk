@@ -16,6 +16,7 @@ rule lqr:
         mem_mb=scaled(2000),
     params:
         stage="lqr_stage",
+        code=stage_code("lqr_stage"),
         r=config["lqr"]["r"],
     script:
         "../scripts/stage.py"
@@ -36,6 +37,7 @@ rule lqr_sweep:
         mem_mb=scaled(2000),
     params:
         stage="lqr_sweep_stage",
+        code=stage_code("lqr_sweep_stage"),
         r_values=config["lqr"]["r_sweep"],
     script:
         "../scripts/stage.py"
@@ -56,6 +58,7 @@ rule lqe:
         mem_mb=scaled(2000),
     params:
         stage="lqe_stage",
+        code=stage_code("lqe_stage"),
         s=config["lqe"]["s"],
         process_noise=lambda wc: wc.noise,
     script:
@@ -78,6 +81,7 @@ rule lqe_sweep:
         mem_mb=scaled(2000),
     params:
         stage="lqe_sweep_stage",
+        code=stage_code("lqe_sweep_stage"),
         s_values=config["lqe"]["s_sweep"],
         kinds=LQE_KINDS,
         dt=config["linsim"]["dt"],

@@ -21,6 +21,7 @@ rule table1:
         "report_linear"
     params:
         stage="table1_stage",
+        code=stage_code("table1_stage"),
         case=CASE,
         weights=WEIGHTS,
     script:
@@ -47,6 +48,7 @@ rule table2:
         "report_linear"
     params:
         stage="table2_stage",
+        code=stage_code("table2_stage"),
         case=CASE,
         weights=WEIGHTS,
         estimate=config["lqe"].get("theta_est", "E_est"),
@@ -79,6 +81,7 @@ rule summary:
         "report_cfd"
     params:
         stage="summary_stage",
+        code=stage_code("summary_stage"),
     script:
         "../scripts/stage.py"
 
@@ -113,6 +116,7 @@ rule table_text:
         "report_cfd"
     params:
         stage="text_table_stage",
+        code=stage_code("text_table_stage"),
         case=CASE,
         weights=WEIGHTS,
         window=config["cfd"]["table_window"],
@@ -140,6 +144,7 @@ rule table2_readings:
         mem_mb=scaled(2000),
     params:
         stage="table2_readings_stage",
+        code=stage_code("table2_readings_stage"),
         alpha=CASE["alpha"],
         beta=CASE["beta"],
         reynolds=CASE["reynolds"],

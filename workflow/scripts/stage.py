@@ -1,7 +1,9 @@
 """Run one pipeline stage: named inputs, outputs and params are the stage function's arguments.
 
 ``params.stage`` names a function of poiseuille_control.pipeline, or "module.function" for
-another module of the package (the studies' stages are in study_stages).
+another module of the package (cfd_stages, study_stages, plots, ...). ``params.code`` is only
+for Snakemake: the hash of the library code the stage runs (poiseuille_control.stage_code),
+so that a change to it reruns the stage.
 Everything the stage prints, warns or raises goes to the rule's log; on failure the terminal
 gets one line (the error, and where the traceback is), and the job exits 1.
 """
@@ -49,7 +51,7 @@ logging.basicConfig(
 )
 logging.captureWarnings(True)
 
-params = {k: v for k, v in snakemake.params.items() if k != "stage"}
+params = {k: v for k, v in snakemake.params.items() if k not in ("stage", "code")}
 kwargs = dict(snakemake.input.items()) | dict(snakemake.output.items()) | params
 try:
     with threadpool_limits(snakemake.threads):
