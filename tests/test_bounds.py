@@ -102,6 +102,27 @@ def test_random_stable_matrices_with_many_local_maxima(seed):
     assert xt @ Q @ xt == pytest.approx(b.theta, rel=1e-7)
 
 
+def test_beats_of_modes_that_die_early_are_resolved_at_early_times():
+    """A fast, oscillating non-normal block peaks at t ~ 0.25 among beats of period ~0.3; a
+    slow block beside it sets a horizon of ~1e4, whose uniform grid resolves only the modes
+    alive at a tenth of it.  With Q = I, epsilon is the larger of the two blocks' epsilons,
+    so theta is the fast block's dense maximum (missed by 4 % by a scan that is logarithmic
+    at early times)."""
+    rng = np.random.default_rng(3)
+    D = sla.block_diag([[-0.5, 10.0], [0.0, -0.6]], [[-0.3, 30.0], [-30.0, -0.3]],
+                       [[-0.32, 10.0], [-10.0, -0.32]])
+    T = np.eye(6) + 0.7 * rng.standard_normal((6, 6))
+    fast = T @ D @ np.linalg.inv(T)
+    slow = np.array([[-1e-3, 0.01], [0.0, -2e-3]])
+    b = diachronic_bound(sla.block_diag(fast, slow))
+    times = np.linspace(0.0, 3.0, 3001)
+    best = times[brute_force(fast, np.eye(6), times).argmax()]
+    fine = np.linspace(best - 1e-3, best + 1e-3, 2001)
+    eps = brute_force(fast, np.eye(6), fine)
+    assert b.theta == pytest.approx(eps.max(), rel=1e-9)
+    assert b.t_max == pytest.approx(fine[eps.argmax()], abs=1e-5)
+
+
 def test_epsilon_lies_within_frobenius_bounds():
     rng = np.random.default_rng(7)
     A = np.triu(rng.standard_normal((5, 5))) * 3 - 4 * np.eye(5)

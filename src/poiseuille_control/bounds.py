@@ -226,30 +226,56 @@ class TransientBound:
         return peaks or [(float(t[np.argmax(eps)]), float(eps.max()))]
 
     def _scan(self, horizon: float, omega: float) -> tuple[NDArray, NDArray]:
-        """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations first,
-        then logarithmic points at early times only where the growth bound e^{2 omega t}
-        still exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere)."""
+        """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations of the
+        long-lived modes first, then, at times where the growth bound e^{2 omega t} still
+        exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere), a grid on octaves
+        [a, 2a] that resolves the beats of the modes still alive at a.  Modes that die within
+        a tenth of the horizon are left out of the uniform grid's period, yet their beats can
+        carry the global maximum at early times."""
         t_lin = self._linear_times(horizon)
         eps_lin = self.epsilon(t_lin)
         t_skip = math.log(max(eps_lin.max(), 1.0)) / (2 * omega)
         fastest = np.abs(self.eigenvalues).max()
-        t_lo = max(1e-3 / fastest, t_skip)
-        t_log = np.empty(0)
-        if t_lo < t_lin[1]:
-            n_log = int(SCAN_POINTS_PER_DECADE * math.log10(t_lin[1] / t_lo)) + 2
-            t_log = np.geomspace(t_lo, t_lin[1], n_log)[:-1]
-        t = np.concatenate([[0.0], t_log, t_lin[1:]])
-        eps = np.concatenate([[1.0], self.epsilon(t_log), eps_lin[1:]])
+        t_early = self._early_times(max(1e-3 / fastest, t_skip), t_lin)
+        t, first = np.unique(np.concatenate([t_lin, t_early]), return_index=True)
+        eps = np.concatenate([eps_lin, self.epsilon(t_early)])[first]
+        eps[0] = 1.0  # epsilon(0) = 1 exactly
         return t, eps
+
+    def _early_times(self, t_lo: float, t_lin: NDArray) -> NDArray[np.float64]:
+        """Times in [t_lo, horizon) that the uniform grid ``t_lin`` does not resolve: on each
+        octave [a, 2a] before t_lin[1], SCAN_POINTS_PER_DECADE points a decade, and wherever
+        modes that the uniform grid leaves out are still alive (the fastest beat at a
+        exceeds the uniform grid's), POINTS_PER_PERIOD points a period of that beat.  At
+        most MAX_LINEAR_POINTS in all."""
+        horizon = t_lin[-1]
+        beat_lin = self._beat(0.1 * horizon)
+        per_octave = math.ceil(SCAN_POINTS_PER_DECADE * math.log10(2.0))
+        pieces, a, total = [], t_lo, 0
+        while a < horizon and total < MAX_LINEAR_POINTS:
+            b = min(2.0 * a, horizon)
+            beat = self._beat(a)
+            n = per_octave if a < t_lin[1] else 0
+            if beat > beat_lin:
+                n = max(n, math.ceil(beat * (b - a) / (2 * np.pi) * POINTS_PER_PERIOD))
+            if n > 0:
+                n = min(n, MAX_LINEAR_POINTS - total)
+                pieces.append(np.linspace(a, b, n, endpoint=False))
+                total += n
+            a = b
+        return np.concatenate(pieces) if pieces else np.empty(0)
+
+    def _beat(self, t: float) -> float:
+        """The fastest beat max - min Im lambda among the modes not damped by 1e-8 at t: the
+        fastest oscillation of epsilon near t."""
+        alive = -self.eigenvalues.real * t < math.log(1e8)
+        return float(np.ptp(self.eigenvalues.imag[alive])) if alive.sum() > 1 else 0.0
 
     def _linear_times(self, horizon: float) -> NDArray[np.float64]:
         """Uniform grid on [0, horizon], at least POINTS_PER_PERIOD points per period of the
         fastest beat 2 pi / (max - min Im lambda) among the modes that are not damped by
         1e-8 within a tenth of the horizon."""
-        rates = -self.eigenvalues.real
-        alive = rates * (0.1 * horizon) < math.log(1e8)
-        omega = np.ptp(self.eigenvalues.imag[alive]) if alive.sum() > 1 else 0.0
-        n_lin = int(omega * horizon / (2 * np.pi) * POINTS_PER_PERIOD)
+        n_lin = int(self._beat(0.1 * horizon) * horizon / (2 * np.pi) * POINTS_PER_PERIOD)
         n_lin = int(min(MAX_LINEAR_POINTS, max(MIN_LINEAR_POINTS, n_lin)))
         return np.linspace(0.0, horizon, n_lin)
 
