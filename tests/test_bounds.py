@@ -123,6 +123,20 @@ def test_beats_of_modes_that_die_early_are_resolved_at_early_times():
     assert b.t_max == pytest.approx(fine[eps.argmax()], abs=1e-5)
 
 
+def test_worst_initial_condition_of_a_real_system_in_a_complex_energy_norm():
+    """Real A but complex Hermitian Q: the worst state is complex in general, and it must
+    still grow to theta (a real projection of it reaches only 80 % here)."""
+    rng = np.random.default_rng(2)
+    A = -np.diag([0.3, 0.5, 0.7, 1.0]) + np.triu(rng.standard_normal((4, 4)) * 3, 1)
+    M = rng.standard_normal((4, 4)) + 1j * rng.standard_normal((4, 4))
+    Q = M.conj().T @ M + np.eye(4)
+    b = diachronic_bound(A, Q)
+    x = b.x_worst
+    x_t = sla.expm(A * b.t_max) @ x
+    assert (x.conj() @ Q @ x).real == pytest.approx(1.0, rel=1e-10)
+    assert (x_t.conj() @ Q @ x_t).real == pytest.approx(b.theta, rel=1e-8)
+
+
 def test_epsilon_lies_within_frobenius_bounds():
     rng = np.random.default_rng(7)
     A = np.triu(rng.standard_normal((5, 5))) * 3 - 4 * np.eye(5)

@@ -342,7 +342,8 @@ def transient_bound(
     eigenvalues, Psi = sla.eig(A)
     order = np.argsort(-eigenvalues.real, kind="stable")
     eigenvalues, Psi = eigenvalues[order], Psi[:, order]
-    is_real = not np.iscomplexobj(A) or not np.any(A.imag)
+    # a real x_worst exists when the map and the energy are both real
+    is_real = all(not np.iscomplexobj(M) or not np.any(M.imag) for M in (A, S))
     growth = eigenvalues.real.max()
     if not growth < 0:
         raise UnstableSystemError(
