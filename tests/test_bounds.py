@@ -230,6 +230,25 @@ def test_bound_over_an_initial_subspace_is_the_brute_force_maximum(method):
                                                                                  rel=1e-8)
 
 
+def test_bound_over_a_complex_subspace_of_a_real_system():
+    """A complex subspace of initial states need not contain a real worst state: x_worst
+    stays in the subspace and attains theta (its real projection left the subspace)."""
+    rng = np.random.default_rng(5)
+    n = 5
+    A = -np.diag(rng.uniform(0.2, 1.0, n)) + np.triu(rng.standard_normal((n, n)) * 3, 1)
+    P = rng.standard_normal((n, 2)) + 1j * rng.standard_normal((n, 2))
+    part = transient_bound(A).restricted(P).search()
+    U, _ = np.linalg.qr(P)
+    times = np.linspace(0, 15, 3001)
+    eps = np.linalg.norm(sla.expm(A * times[:, None, None]) @ U, 2, axis=(1, 2)) ** 2
+    assert part.theta == pytest.approx(eps.max(), rel=1e-6)
+    x = part.x_worst
+    np.testing.assert_allclose(x, U @ (U.conj().T @ x), atol=1e-12 * np.linalg.norm(x))
+    x_t = sla.expm(A * part.t_max) @ x
+    assert np.linalg.norm(x_t) ** 2 / np.linalg.norm(x) ** 2 == pytest.approx(part.theta,
+                                                                           rel=1e-8)
+
+
 def test_walls_at_rest_bound_compares_lqr_with_the_open_loop_on_the_same_states():
     m = paper_model(24)
     ol = open_loop_bound(m)

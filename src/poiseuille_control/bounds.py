@@ -76,10 +76,13 @@ class TransientBound:
         orthonormal basis of it, epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet
         searched: call :meth:`search`.
         """
-        Z = np.linalg.solve(self._basis, np.asarray(initial_states, dtype=complex))
+        initial_states = np.asarray(initial_states)
+        Z = np.linalg.solve(self._basis, initial_states.astype(complex))
         U, _ = np.linalg.qr(Z)
+        # a complex subspace need not contain a real worst state
+        real = self._real and not (np.iscomplexobj(initial_states) and np.any(initial_states.imag))
         return replace(self, theta=float("nan"), t_max=float("nan"), x_worst=None,
-                       _initial=U)
+                       _initial=U, _real=real)
 
     @cached_property
     def _R_inv_initial(self) -> NDArray:
