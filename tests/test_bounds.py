@@ -249,6 +249,16 @@ def test_bound_over_a_complex_subspace_of_a_real_system():
                                                                            rel=1e-8)
 
 
+def test_dependent_initial_states_span_no_more_than_their_range():
+    rng = np.random.default_rng(5)
+    A = -np.diag(rng.uniform(0.2, 1.0, 5)) + np.triu(rng.standard_normal((5, 5)) * 3, 1)
+    p = np.eye(5)[:, [4]]
+    full = transient_bound(A)
+    single = full.restricted(p).search().theta
+    assert full.restricted(np.hstack([p, 2 * p])).search().theta == pytest.approx(single,
+                                                                               rel=1e-12)
+
+
 def test_walls_at_rest_bound_compares_lqr_with_the_open_loop_on_the_same_states():
     m = paper_model(24)
     ol = open_loop_bound(m)

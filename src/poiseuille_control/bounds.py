@@ -73,12 +73,12 @@ class TransientBound:
         of ``initial_states`` only: epsilon(t) = max E(t) / E(0) over x(0) in that subspace.
 
         With Z the subspace in energy coordinates (z = R Psi^-1 x, so E = |z|^2) and U an
-        orthonormal basis of it, epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet
-        searched: call :meth:`search`.
+        orthonormal basis of its range (dependent columns are allowed),
+        epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet searched: call :meth:`search`.
         """
         initial_states = np.asarray(initial_states)
         Z = np.linalg.solve(self._basis, initial_states.astype(complex))
-        U, _ = np.linalg.qr(Z)
+        U = sla.orth(Z)  # the span itself: QR would add a direction for dependent columns
         # a complex subspace need not contain a real worst state
         real = self._real and not (np.iscomplexobj(initial_states) and np.any(initial_states.imag))
         return replace(self, theta=float("nan"), t_max=float("nan"), x_worst=None,
