@@ -14,6 +14,7 @@ from poiseuille_control.bounds import (
     walls_at_rest_bound,
 )
 from poiseuille_control.energy import reference_energy, state_energy
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqr
 
 from .conftest import paper_model
@@ -281,6 +282,24 @@ def test_peak_phase_makes_each_vector_real_and_positive_at_its_peak():
         assert peak.real > 0 and abs(peak.imag) < 1e-14 * abs(peak)
         np.testing.assert_allclose(np.abs(row), np.abs(original))
     assert peak_phase(rows)[3] == 1.0
+
+
+def test_worst_state_of_a_two_dimensional_wave_is_phased_by_its_velocity():
+    """At beta = 0 the vorticity vanishes identically, so its round-off cannot set the
+    phase: v is real and positive where it peaks."""
+    m = build_model(FlowParameters(1.0, 0.0, 1000.0, 24))
+    v = m.profiles(open_loop_bound(m).x_worst, np.cos(np.linspace(0.0, np.pi, 801)))["v"]
+    peak = v[np.argmax(np.abs(v))]
+    assert peak.real > 0 and abs(peak.imag) < 1e-12 * abs(peak)
+
+
+def test_peak_phase_falls_back_only_where_the_vorticity_vanishes():
+    rng = np.random.default_rng(4)
+    v = rng.standard_normal((2, 9)) + 1j * rng.standard_normal((2, 9))
+    eta = rng.standard_normal((2, 9)) + 1j * rng.standard_normal((2, 9))
+    eta[1] *= 1e-15
+    phase = peak_phase(eta, fallback=v)
+    assert phase[0] == peak_phase(eta[0]) and phase[1] == peak_phase(v[1])
 
 
 @pytest.mark.parametrize("seed", range(3))

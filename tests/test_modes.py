@@ -5,6 +5,7 @@ import pytest
 import scipy.linalg as sla
 
 from poiseuille_control.energy import energy_factor
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.modes import (
     dot_products,
     energy_eigenvectors,
@@ -168,3 +169,19 @@ def test_lqr_pairs_against_paper(published, lqr_40):
     assert 0.5 < bounds.max() / target < 2.0
     assert 2 * bounds.max() / target > 2.0
     assert data["theta"] == pytest.approx(published["table1"]["eigensystem"]["lqr"], rel=1e-4)
+
+
+def test_mode_profiles_of_a_two_dimensional_wave_are_phased_by_their_velocity():
+    """At beta = 0 the Orr-Sommerfeld modes carry no vorticity: v, not the round-off of eta,
+    is real and positive where it peaks (the Squire modes, v = 0, keep eta's peak)."""
+    data = modal_analysis(build_model(FlowParameters(1.0, 0.0, 1000.0, 24)), n_profiles=6)
+    orr_sommerfeld = 0
+    for v, eta in zip(data["v"], data["eta"], strict=True):
+        if np.abs(eta).max() < 1e-10 * np.abs(v).max():
+            orr_sommerfeld += 1
+            profile = v
+        else:
+            profile = eta
+        peak = profile[np.argmax(np.abs(profile))]
+        assert peak.real > 0 and abs(peak.imag) < 1e-12 * abs(peak)
+    assert orr_sommerfeld > 0

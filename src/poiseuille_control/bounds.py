@@ -377,7 +377,8 @@ class FlowBound:
     """theta, t_max and the worst initial condition of a flow system, in the paper's states.
 
     ``x_worst`` is the full complex state of eq. 5A with unit energy, phased so that the
-    vorticity is real where it peaks (the paper's convention, section 6.4).
+    vorticity is real where it peaks (the paper's convention, section 6.4), or the
+    wall-normal velocity where the vorticity vanishes (beta = 0).
     """
 
     theta: float
@@ -386,19 +387,34 @@ class FlowBound:
     transient: TransientBound
 
 
-def peak_phase(eta: NDArray) -> NDArray:
+# A vorticity profile below this fraction of the velocity's is round-off (beta = 0).
+VANISHING_VORTICITY = 1e-10
+
+
+def peak_phase(eta: NDArray, fallback: NDArray | None = None) -> NDArray:
     """Unit factors that make each vector (last axis) real and positive where its magnitude
     peaks: the paper's phase convention, applied to the vorticity profile of X_worst and of
     the eigenvectors (section 6.4) and to the eigenvectors in energy coordinates.  The one
-    phase rule; a zero vector keeps its phase (factor 1)."""
+    phase rule; a zero vector keeps its phase (factor 1).
+
+    With ``fallback`` (the velocity profiles, same shape), a vector of ``eta`` below
+    VANISHING_VORTICITY of its fallback's peak is phased by the fallback instead: at beta = 0
+    the vorticity vanishes identically and its round-off would set an arbitrary phase.
+    """
     eta = np.asarray(eta)
+    if fallback is not None:
+        fallback = np.asarray(fallback)
+        vanishing = (np.abs(eta).max(axis=-1, keepdims=True)
+                     <= VANISHING_VORTICITY * np.abs(fallback).max(axis=-1, keepdims=True))
+        eta = np.where(vanishing, fallback, eta)
     peak = np.take_along_axis(eta, np.argmax(np.abs(eta), axis=-1)[..., None], axis=-1)[..., 0]
     return np.where(np.abs(peak) > 0, np.abs(peak) / np.where(peak == 0, 1, peak), 1.0)
 
 
 def _phase_vorticity_real(model, x: NDArray) -> NDArray:
     y = np.cos(np.linspace(0.0, np.pi, 801))
-    return x * peak_phase(model.profiles(x, y)["eta"])
+    profiles = model.profiles(x, y)
+    return x * peak_phase(profiles["eta"], fallback=profiles["v"])
 
 
 def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:

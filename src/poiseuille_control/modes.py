@@ -207,8 +207,9 @@ def modal_analysis(
     ``dot_products`` (|psi_i . psi_j|, n_modes x n_modes), ``consecutive_dot_products``
     (|psi_i . psi_i+1|, i = 1..n_modes-1),
     ``y`` and the unit-energy eigenvector profiles ``eta``, ``v`` (n_profiles x len(y),
-    complex, phased so eta is real at its peak), ``pair_bounds`` (all ordered pairs, from
-    :func:`pair_energy_bounds`) and ``largest_pair`` (mode numbers).
+    complex, phased so eta is real at its peak, or v where eta vanishes), ``pair_bounds``
+    (all ordered pairs, from :func:`pair_energy_bounds`) and ``largest_pair`` (mode
+    numbers).
     """
     layout = model.layout
     A, states = model.bound_system(K_complex)
@@ -228,7 +229,7 @@ def modal_analysis(
     x_internal = np.zeros((layout.size, n_prof), dtype=complex)
     x_internal[states] = eig.states[:, :n_prof]
     profiles = model.profiles(model.to_paper @ x_internal, y)
-    phase = peak_phase(profiles["eta"].T)[:, None]
+    phase = peak_phase(profiles["eta"].T, fallback=profiles["v"].T)[:, None]
     eta, v = profiles["eta"].T * phase, profiles["v"].T * phase
     return {
         "system": system,
