@@ -232,41 +232,50 @@ class TransientBound:
         """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations of the
         long-lived modes first, then, at times where the growth bound e^{2 omega t} still
         exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere), a grid on octaves
-        [a, 2a] that resolves the beats of the modes still alive at a.  Modes that die within
-        a tenth of the horizon are left out of the uniform grid's period, yet their beats can
-        carry the global maximum at early times."""
+        [a, 2a] that resolves the beats of the modes still alive at a (:meth:`_octave`).
+        Modes that die within a tenth of the horizon are left out of the uniform grid's
+        period, yet their beats can carry the global maximum at early times.  The octaves
+        stop where the modal bound (sum_j |e^{lambda_j a}| ||R_:j|| ||R^-1_j:||)^2 of the
+        eigenvector form, which decreases in a, falls below the best sample."""
         t_lin = self._linear_times(horizon)
         eps_lin = self.epsilon(t_lin)
-        t_skip = math.log(max(eps_lin.max(), 1.0)) / (2 * omega)
-        fastest = np.abs(self.eigenvalues).max()
-        t_early = self._early_times(max(1e-3 / fastest, t_skip), t_lin)
-        t, first = np.unique(np.concatenate([t_lin, t_early]), return_index=True)
-        eps = np.concatenate([eps_lin, self.epsilon(t_early)])[first]
+        best = max(eps_lin.max(), 1.0)
+        a = max(1e-3 / np.abs(self.eigenvalues).max(), math.log(best) / (2 * omega))
+        beat_lin = self._beat(0.1 * horizon)
+        t_parts, eps_parts, total = [t_lin], [eps_lin], 0
+        while a < horizon and total < MAX_LINEAR_POINTS:
+            if self._A_tilde is None and self._modal_bound(a) < best:
+                break
+            b = min(2.0 * a, horizon)
+            t_octave = self._octave(a, b, t_lin[1], beat_lin)[: MAX_LINEAR_POINTS - total]
+            if t_octave.size:
+                eps_octave = self.epsilon(t_octave)
+                best = max(best, eps_octave.max())
+                t_parts.append(t_octave)
+                eps_parts.append(eps_octave)
+                total += t_octave.size
+            a = b
+        t, first = np.unique(np.concatenate(t_parts), return_index=True)
+        eps = np.concatenate(eps_parts)[first]
         eps[0] = 1.0  # epsilon(0) = 1 exactly
         return t, eps
 
-    def _early_times(self, t_lo: float, t_lin: NDArray) -> NDArray[np.float64]:
-        """Times in [t_lo, horizon) that the uniform grid ``t_lin`` does not resolve: on each
-        octave [a, 2a] before t_lin[1], SCAN_POINTS_PER_DECADE points a decade, and wherever
-        modes that the uniform grid leaves out are still alive (the fastest beat at a
-        exceeds the uniform grid's), POINTS_PER_PERIOD points a period of that beat.  At
-        most MAX_LINEAR_POINTS in all."""
-        horizon = t_lin[-1]
-        beat_lin = self._beat(0.1 * horizon)
-        per_octave = math.ceil(SCAN_POINTS_PER_DECADE * math.log10(2.0))
-        pieces, a, total = [], t_lo, 0
-        while a < horizon and total < MAX_LINEAR_POINTS:
-            b = min(2.0 * a, horizon)
-            beat = self._beat(a)
-            n = per_octave if a < t_lin[1] else 0
-            if beat > beat_lin:
-                n = max(n, math.ceil(beat * (b - a) / (2 * np.pi) * POINTS_PER_PERIOD))
-            if n > 0:
-                n = min(n, MAX_LINEAR_POINTS - total)
-                pieces.append(np.linspace(a, b, n, endpoint=False))
-                total += n
-            a = b
-        return np.concatenate(pieces) if pieces else np.empty(0)
+    def _octave(self, a: float, b: float, t_lin_1: float, beat_lin: float
+                ) -> NDArray[np.float64]:
+        """Times in [a, b) that the uniform grid (first step t_lin_1, fastest beat beat_lin)
+        does not resolve: SCAN_POINTS_PER_DECADE points a decade before t_lin_1, and where
+        modes that the uniform grid leaves out are still alive (the fastest beat at a exceeds
+        beat_lin), POINTS_PER_PERIOD points a period of that beat."""
+        n = math.ceil(SCAN_POINTS_PER_DECADE * math.log10(b / a)) if a < t_lin_1 else 0
+        beat = self._beat(a)
+        if beat > beat_lin:
+            n = max(n, math.ceil(beat * (b - a) / (2 * np.pi) * POINTS_PER_PERIOD))
+        return np.linspace(a, b, n, endpoint=False)
+
+    def _modal_bound(self, t: float) -> float:
+        """An upper bound on epsilon at and after t from the eigenvector form:
+        ||sum_j R_:j e^{lambda_j t} R^-1_j:||^2 <= (sum_j |e^{lambda_j t}| w_j)^2."""
+        return float(np.sum(self._mode_weights * np.exp(self.eigenvalues.real * t)) ** 2)
 
     def _beat(self, t: float) -> float:
         """The fastest beat max - min Im lambda among the modes not damped by 1e-8 at t: the
