@@ -5,7 +5,7 @@ import pytest
 
 import poiseuille_control.synthesis as synthesis
 from poiseuille_control.bounds import closed_loop_bound
-from poiseuille_control.model import real_form
+from poiseuille_control.model import FlowParameters, build_model, real_form
 from poiseuille_control.synthesis import RiccatiAccuracyError, lqr, riccati_residual, solve_care
 
 from .conftest import paper_model
@@ -56,6 +56,16 @@ def test_second_solver_is_a_fallback_when_the_first_fails_the_check(monkeypatch)
     reg = lqr(paper_model(20), 128.0)
     assert reg.riccati.solver == "slycot"
     assert reg.riccati.residuals["scipy"] > synthesis.LQR_RESIDUAL_MAX > reg.riccati.residual
+
+
+def test_expensive_control_of_a_nearly_critical_flow_meets_the_threshold():
+    """Near the critical point (least stable eigenvalue -4e-7) with r = 1e5 the Schur
+    methods of SciPy and SLICOT miss 1e-9 (2.6e-9, 9.9e-9); the Hamiltonian Schur method
+    with a Newton step meets it, so the design is not refused."""
+    m = build_model(FlowParameters(1.02, 0.0, 5772.0, 60))
+    reg = lqr(m, 1e5)
+    assert reg.riccati.residual < synthesis.LQR_RESIDUAL_MAX
+    assert np.all(reg.poles.real < 0)
 
 
 def test_inaccurate_solution_is_an_error_naming_r_and_N(monkeypatch):

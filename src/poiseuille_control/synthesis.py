@@ -2,7 +2,9 @@
 
 Each algebraic Riccati equation is solved by several solvers (SciPy's Schur method on
 the complex system; SLICOT's sb02od through slycot on its real-split form, since slycot
-drops imaginary parts) and the solution with the smallest relative residual
+drops imaginary parts; last, the Hamiltonian Schur method with a Newton step below, which
+meets the threshold where the first two miss it, e.g. expensive control of a nearly
+critical flow) and the solution with the smallest relative residual
 ||ric(P)||_F / ||P||_F is kept, as Matlab's care/aresolv were compared in section 6.1.
 Where many designs are needed (the studies over alpha, beta, R), ``fallback=True`` takes the
 first solver that meets the threshold and runs the next only when it does not, starting with
@@ -27,7 +29,7 @@ from .model import PlantModel, complex_form, real_form
 
 LQR_RESIDUAL_MAX = 1e-9
 LQE_RESIDUAL_MAX = 1e-7
-SOLVERS = ("scipy", "slycot")
+SOLVERS = ("scipy", "slycot", "newton")
 FALLBACK_SOLVERS = ("newton", "scipy", "slycot")
 
 
