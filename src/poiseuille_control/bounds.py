@@ -16,7 +16,8 @@ The search (:meth:`TransientBound.search`) rests on two rigorous facts: epsilon 
 sub-multiplicative, so a horizon T with epsilon(T) < 1 bounds every later time; and
 epsilon(t + h) <= epsilon(t) e^{2 omega h} with omega the numerical abscissa in the energy
 norm, which rules out early times and local maxima that cannot beat the best one found.  A
-uniform scan resolving the beats of epsilon(t) (alpha != 0) brackets the local maxima;
+uniform scan resolving the beats of epsilon(t) (alpha != 0), with finer octaves at early
+times for the beats of modes that die early, brackets the local maxima;
 golden-section searches (scipy.optimize.minimize_scalar) refine every one not ruled out.  If
 the eigenvector basis is too ill-conditioned (A defective or nearly so) the same search runs
 on sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
