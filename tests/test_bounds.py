@@ -14,6 +14,7 @@ from poiseuille_control.bounds import (
     walls_at_rest_bound,
 )
 from poiseuille_control.energy import reference_energy, state_energy
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqr
 
 from .conftest import paper_model
@@ -100,6 +101,41 @@ def test_random_stable_matrices_with_many_local_maxima(seed):
     assert x0 @ Q @ x0 == pytest.approx(1.0, rel=1e-10)
     xt = sla.expm(A * b.t_max) @ x0
     assert xt @ Q @ xt == pytest.approx(b.theta, rel=1e-7)
+
+
+def test_beats_of_modes_that_die_early_are_resolved_at_early_times():
+    """A fast, oscillating non-normal block peaks at t ~ 0.25 among beats of period ~0.3; a
+    slow block beside it sets a horizon of ~1e4, whose uniform grid resolves only the modes
+    alive at a tenth of it.  With Q = I, epsilon is the larger of the two blocks' epsilons,
+    so theta is the fast block's dense maximum (missed by 4 % by a scan that is logarithmic
+    at early times)."""
+    rng = np.random.default_rng(3)
+    D = sla.block_diag([[-0.5, 10.0], [0.0, -0.6]], [[-0.3, 30.0], [-30.0, -0.3]],
+                       [[-0.32, 10.0], [-10.0, -0.32]])
+    T = np.eye(6) + 0.7 * rng.standard_normal((6, 6))
+    fast = T @ D @ np.linalg.inv(T)
+    slow = np.array([[-1e-3, 0.01], [0.0, -2e-3]])
+    b = diachronic_bound(sla.block_diag(fast, slow))
+    times = np.linspace(0.0, 3.0, 3001)
+    best = times[brute_force(fast, np.eye(6), times).argmax()]
+    fine = np.linspace(best - 1e-3, best + 1e-3, 2001)
+    eps = brute_force(fast, np.eye(6), fine)
+    assert b.theta == pytest.approx(eps.max(), rel=1e-9)
+    assert b.t_max == pytest.approx(fine[eps.argmax()], abs=1e-5)
+
+
+def test_worst_initial_condition_of_a_real_system_in_a_complex_energy_norm():
+    """Real A but complex Hermitian Q: the worst state is complex in general, and it must
+    still grow to theta (a real projection of it reaches only 80 % here)."""
+    rng = np.random.default_rng(2)
+    A = -np.diag([0.3, 0.5, 0.7, 1.0]) + np.triu(rng.standard_normal((4, 4)) * 3, 1)
+    M = rng.standard_normal((4, 4)) + 1j * rng.standard_normal((4, 4))
+    Q = M.conj().T @ M + np.eye(4)
+    b = diachronic_bound(A, Q)
+    x = b.x_worst
+    x_t = sla.expm(A * b.t_max) @ x
+    assert (x.conj() @ Q @ x).real == pytest.approx(1.0, rel=1e-10)
+    assert (x_t.conj() @ Q @ x_t).real == pytest.approx(b.theta, rel=1e-8)
 
 
 def test_epsilon_lies_within_frobenius_bounds():
@@ -195,6 +231,35 @@ def test_bound_over_an_initial_subspace_is_the_brute_force_maximum(method):
                                                                                  rel=1e-8)
 
 
+def test_bound_over_a_complex_subspace_of_a_real_system():
+    """A complex subspace of initial states need not contain a real worst state: x_worst
+    stays in the subspace and attains theta (its real projection left the subspace)."""
+    rng = np.random.default_rng(5)
+    n = 5
+    A = -np.diag(rng.uniform(0.2, 1.0, n)) + np.triu(rng.standard_normal((n, n)) * 3, 1)
+    P = rng.standard_normal((n, 2)) + 1j * rng.standard_normal((n, 2))
+    part = transient_bound(A).restricted(P).search()
+    U, _ = np.linalg.qr(P)
+    times = np.linspace(0, 15, 3001)
+    eps = np.linalg.norm(sla.expm(A * times[:, None, None]) @ U, 2, axis=(1, 2)) ** 2
+    assert part.theta == pytest.approx(eps.max(), rel=1e-6)
+    x = part.x_worst
+    np.testing.assert_allclose(x, U @ (U.conj().T @ x), atol=1e-12 * np.linalg.norm(x))
+    x_t = sla.expm(A * part.t_max) @ x
+    assert np.linalg.norm(x_t) ** 2 / np.linalg.norm(x) ** 2 == pytest.approx(part.theta,
+                                                                           rel=1e-8)
+
+
+def test_dependent_initial_states_span_no_more_than_their_range():
+    rng = np.random.default_rng(5)
+    A = -np.diag(rng.uniform(0.2, 1.0, 5)) + np.triu(rng.standard_normal((5, 5)) * 3, 1)
+    p = np.eye(5)[:, [4]]
+    full = transient_bound(A)
+    single = full.restricted(p).search().theta
+    assert full.restricted(np.hstack([p, 2 * p])).search().theta == pytest.approx(single,
+                                                                               rel=1e-12)
+
+
 def test_walls_at_rest_bound_compares_lqr_with_the_open_loop_on_the_same_states():
     m = paper_model(24)
     ol = open_loop_bound(m)
@@ -217,6 +282,24 @@ def test_peak_phase_makes_each_vector_real_and_positive_at_its_peak():
         assert peak.real > 0 and abs(peak.imag) < 1e-14 * abs(peak)
         np.testing.assert_allclose(np.abs(row), np.abs(original))
     assert peak_phase(rows)[3] == 1.0
+
+
+def test_worst_state_of_a_two_dimensional_wave_is_phased_by_its_velocity():
+    """At beta = 0 the vorticity vanishes identically, so its round-off cannot set the
+    phase: v is real and positive where it peaks."""
+    m = build_model(FlowParameters(1.0, 0.0, 1000.0, 24))
+    v = m.profiles(open_loop_bound(m).x_worst, np.cos(np.linspace(0.0, np.pi, 801)))["v"]
+    peak = v[np.argmax(np.abs(v))]
+    assert peak.real > 0 and abs(peak.imag) < 1e-12 * abs(peak)
+
+
+def test_peak_phase_falls_back_only_where_the_vorticity_vanishes():
+    rng = np.random.default_rng(4)
+    v = rng.standard_normal((2, 9)) + 1j * rng.standard_normal((2, 9))
+    eta = rng.standard_normal((2, 9)) + 1j * rng.standard_normal((2, 9))
+    eta[1] *= 1e-15
+    phase = peak_phase(eta, fallback=v)
+    assert phase[0] == peak_phase(eta[0]) and phase[1] == peak_phase(v[1])
 
 
 @pytest.mark.parametrize("seed", range(3))

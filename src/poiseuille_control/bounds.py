@@ -16,7 +16,8 @@ The search (:meth:`TransientBound.search`) rests on two rigorous facts: epsilon 
 sub-multiplicative, so a horizon T with epsilon(T) < 1 bounds every later time; and
 epsilon(t + h) <= epsilon(t) e^{2 omega h} with omega the numerical abscissa in the energy
 norm, which rules out early times and local maxima that cannot beat the best one found.  A
-uniform scan resolving the beats of epsilon(t) (alpha != 0) brackets the local maxima;
+uniform scan resolving the beats of epsilon(t) (alpha != 0), with finer octaves at early
+times for the beats of modes that die early, brackets the local maxima;
 golden-section searches (scipy.optimize.minimize_scalar) refine every one not ruled out.  If
 the eigenvector basis is too ill-conditioned (A defective or nearly so) the same search runs
 on sigma_max^2(Q^1/2 expm(A t) Q^-1/2) (eq. 27) instead.
@@ -73,13 +74,16 @@ class TransientBound:
         of ``initial_states`` only: epsilon(t) = max E(t) / E(0) over x(0) in that subspace.
 
         With Z the subspace in energy coordinates (z = R Psi^-1 x, so E = |z|^2) and U an
-        orthonormal basis of it, epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet
-        searched: call :meth:`search`.
+        orthonormal basis of its range (dependent columns are allowed),
+        epsilon(t) = sigma_max^2(R e^{Lambda t} R^-1 U).  Not yet searched: call :meth:`search`.
         """
-        Z = np.linalg.solve(self._basis, np.asarray(initial_states, dtype=complex))
-        U, _ = np.linalg.qr(Z)
+        initial_states = np.asarray(initial_states)
+        Z = np.linalg.solve(self._basis, initial_states.astype(complex))
+        U = sla.orth(Z)  # the span itself: QR would add a direction for dependent columns
+        # a complex subspace need not contain a real worst state
+        real = self._real and not (np.iscomplexobj(initial_states) and np.any(initial_states.imag))
         return replace(self, theta=float("nan"), t_max=float("nan"), x_worst=None,
-                       _initial=U)
+                       _initial=U, _real=real)
 
     @cached_property
     def _R_inv_initial(self) -> NDArray:
@@ -226,30 +230,65 @@ class TransientBound:
         return peaks or [(float(t[np.argmax(eps)]), float(eps.max()))]
 
     def _scan(self, horizon: float, omega: float) -> tuple[NDArray, NDArray]:
-        """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations first,
-        then logarithmic points at early times only where the growth bound e^{2 omega t}
-        still exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere)."""
+        """Sample epsilon on [0, horizon]: a uniform grid resolving the oscillations of the
+        long-lived modes first, then, at times where the growth bound e^{2 omega t} still
+        exceeds the best sample (epsilon(t) <= e^{2 omega t} everywhere), a grid on octaves
+        [a, 2a] that resolves the beats of the modes still alive at a (:meth:`_octave`).
+        Modes that die within a tenth of the horizon are left out of the uniform grid's
+        period, yet their beats can carry the global maximum at early times.  The octaves
+        stop where the modal bound (sum_j |e^{lambda_j a}| ||R_:j|| ||R^-1_j:||)^2 of the
+        eigenvector form, which decreases in a, falls below the best sample."""
         t_lin = self._linear_times(horizon)
         eps_lin = self.epsilon(t_lin)
-        t_skip = math.log(max(eps_lin.max(), 1.0)) / (2 * omega)
-        fastest = np.abs(self.eigenvalues).max()
-        t_lo = max(1e-3 / fastest, t_skip)
-        t_log = np.empty(0)
-        if t_lo < t_lin[1]:
-            n_log = int(SCAN_POINTS_PER_DECADE * math.log10(t_lin[1] / t_lo)) + 2
-            t_log = np.geomspace(t_lo, t_lin[1], n_log)[:-1]
-        t = np.concatenate([[0.0], t_log, t_lin[1:]])
-        eps = np.concatenate([[1.0], self.epsilon(t_log), eps_lin[1:]])
+        best = max(eps_lin.max(), 1.0)
+        a = max(1e-3 / np.abs(self.eigenvalues).max(), math.log(best) / (2 * omega))
+        beat_lin = self._beat(0.1 * horizon)
+        t_parts, eps_parts, total = [t_lin], [eps_lin], 0
+        while a < horizon and total < MAX_LINEAR_POINTS:
+            if self._A_tilde is None and self._modal_bound(a) < best:
+                break
+            b = min(2.0 * a, horizon)
+            t_octave = self._octave(a, b, t_lin[1], beat_lin)[: MAX_LINEAR_POINTS - total]
+            if t_octave.size:
+                eps_octave = self.epsilon(t_octave)
+                best = max(best, eps_octave.max())
+                t_parts.append(t_octave)
+                eps_parts.append(eps_octave)
+                total += t_octave.size
+            a = b
+        t, first = np.unique(np.concatenate(t_parts), return_index=True)
+        eps = np.concatenate(eps_parts)[first]
+        eps[0] = 1.0  # epsilon(0) = 1 exactly
         return t, eps
+
+    def _octave(self, a: float, b: float, t_lin_1: float, beat_lin: float
+                ) -> NDArray[np.float64]:
+        """Times in [a, b) that the uniform grid (first step t_lin_1, fastest beat beat_lin)
+        does not resolve: SCAN_POINTS_PER_DECADE points a decade before t_lin_1, and where
+        modes that the uniform grid leaves out are still alive (the fastest beat at a exceeds
+        beat_lin), POINTS_PER_PERIOD points a period of that beat."""
+        n = math.ceil(SCAN_POINTS_PER_DECADE * math.log10(b / a)) if a < t_lin_1 else 0
+        beat = self._beat(a)
+        if beat > beat_lin:
+            n = max(n, math.ceil(beat * (b - a) / (2 * np.pi) * POINTS_PER_PERIOD))
+        return np.linspace(a, b, n, endpoint=False)
+
+    def _modal_bound(self, t: float) -> float:
+        """An upper bound on epsilon at and after t from the eigenvector form:
+        ||sum_j R_:j e^{lambda_j t} R^-1_j:||^2 <= (sum_j |e^{lambda_j t}| w_j)^2."""
+        return float(np.sum(self._mode_weights * np.exp(self.eigenvalues.real * t)) ** 2)
+
+    def _beat(self, t: float) -> float:
+        """The fastest beat max - min Im lambda among the modes not damped by 1e-8 at t: the
+        fastest oscillation of epsilon near t."""
+        alive = -self.eigenvalues.real * t < math.log(1e8)
+        return float(np.ptp(self.eigenvalues.imag[alive])) if alive.sum() > 1 else 0.0
 
     def _linear_times(self, horizon: float) -> NDArray[np.float64]:
         """Uniform grid on [0, horizon], at least POINTS_PER_PERIOD points per period of the
         fastest beat 2 pi / (max - min Im lambda) among the modes that are not damped by
         1e-8 within a tenth of the horizon."""
-        rates = -self.eigenvalues.real
-        alive = rates * (0.1 * horizon) < math.log(1e8)
-        omega = np.ptp(self.eigenvalues.imag[alive]) if alive.sum() > 1 else 0.0
-        n_lin = int(omega * horizon / (2 * np.pi) * POINTS_PER_PERIOD)
+        n_lin = int(self._beat(0.1 * horizon) * horizon / (2 * np.pi) * POINTS_PER_PERIOD)
         n_lin = int(min(MAX_LINEAR_POINTS, max(MIN_LINEAR_POINTS, n_lin)))
         return np.linspace(0.0, horizon, n_lin)
 
@@ -316,7 +355,8 @@ def transient_bound(
     eigenvalues, Psi = sla.eig(A)
     order = np.argsort(-eigenvalues.real, kind="stable")
     eigenvalues, Psi = eigenvalues[order], Psi[:, order]
-    is_real = not np.iscomplexobj(A) or not np.any(A.imag)
+    # a real x_worst exists when the map and the energy are both real
+    is_real = all(not np.iscomplexobj(M) or not np.any(M.imag) for M in (A, S))
     growth = eigenvalues.real.max()
     if not growth < 0:
         raise UnstableSystemError(
@@ -347,7 +387,8 @@ class FlowBound:
     """theta, t_max and the worst initial condition of a flow system, in the paper's states.
 
     ``x_worst`` is the full complex state of eq. 5A with unit energy, phased so that the
-    vorticity is real where it peaks (the paper's convention, section 6.4).
+    vorticity is real where it peaks (the paper's convention, section 6.4), or the
+    wall-normal velocity where the vorticity vanishes (beta = 0).
     """
 
     theta: float
@@ -356,19 +397,34 @@ class FlowBound:
     transient: TransientBound
 
 
-def peak_phase(eta: NDArray) -> NDArray:
+# A vorticity profile below this fraction of the velocity's is round-off (beta = 0).
+VANISHING_VORTICITY = 1e-10
+
+
+def peak_phase(eta: NDArray, fallback: NDArray | None = None) -> NDArray:
     """Unit factors that make each vector (last axis) real and positive where its magnitude
     peaks: the paper's phase convention, applied to the vorticity profile of X_worst and of
     the eigenvectors (section 6.4) and to the eigenvectors in energy coordinates.  The one
-    phase rule; a zero vector keeps its phase (factor 1)."""
+    phase rule; a zero vector keeps its phase (factor 1).
+
+    With ``fallback`` (the velocity profiles, same shape), a vector of ``eta`` below
+    VANISHING_VORTICITY of its fallback's peak is phased by the fallback instead: at beta = 0
+    the vorticity vanishes identically and its round-off would set an arbitrary phase.
+    """
     eta = np.asarray(eta)
+    if fallback is not None:
+        fallback = np.asarray(fallback)
+        vanishing = (np.abs(eta).max(axis=-1, keepdims=True)
+                     <= VANISHING_VORTICITY * np.abs(fallback).max(axis=-1, keepdims=True))
+        eta = np.where(vanishing, fallback, eta)
     peak = np.take_along_axis(eta, np.argmax(np.abs(eta), axis=-1)[..., None], axis=-1)[..., 0]
     return np.where(np.abs(peak) > 0, np.abs(peak) / np.where(peak == 0, 1, peak), 1.0)
 
 
 def _phase_vorticity_real(model, x: NDArray) -> NDArray:
     y = np.cos(np.linspace(0.0, np.pi, 801))
-    return x * peak_phase(model.profiles(x, y)["eta"])
+    profiles = model.profiles(x, y)
+    return x * peak_phase(profiles["eta"], fallback=profiles["v"])
 
 
 def flow_bound(model, A_internal: NDArray, states: slice) -> FlowBound:
