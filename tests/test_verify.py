@@ -11,6 +11,7 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+import pytest
 
 from poiseuille_control.artefacts import write_h5
 from poiseuille_control.verify import check
@@ -95,3 +96,55 @@ def test_the_command_prints_one_line_per_bad_file_and_the_remedy(tmp_path):
         "poiseuille_control verify results --repair --configfile config/quick.yaml"]
     result = verify("nowhere", cwd=tmp_path)
     assert result.returncode == 2 and result.stderr.count("\n") == 1 and "nowhere" in result.stderr
+
+
+def test_a_results_path_that_is_no_folder_is_one_line(tmp_path, monkeypatch):
+    (tmp_path / "results").write_text("not a folder")
+    result = verify("results", cwd=tmp_path)
+    assert result.returncode == 2 and result.stderr.splitlines() == [
+        "poiseuille-control: error: results: is not a folder"]
+    # a path that cannot even be looked at (no search permission on a folder above it)
+    from poiseuille_control import verify as module
+
+    def denied(self, **kwargs):
+        raise PermissionError(13, "Permission denied", str(self))
+
+    monkeypatch.setattr(Path, "stat", denied)
+    assert module.main(["locked/results"]) == 2
+
+
+def damaged(root: Path, name: str) -> Path:
+    path = artefact(root, name)
+    with open(path, "r+b") as f:
+        f.truncate(10)
+    return path
+
+
+def test_repair_outside_a_checkout_deletes_nothing(tmp_path):
+    """`verify ~ --repair`: every HDF5 file there is unsealed, and no Snakefile can make it
+    again; deleting them would lose them."""
+    (tmp_path / "config.yaml").write_text("{}\n")
+    path = damaged(tmp_path, "data.h5")
+    result = verify("results", "--repair", "--configfile", "config.yaml", cwd=tmp_path)
+    assert result.returncode == 2 and path.exists()
+    assert result.stderr.count("\n") == 1
+    assert "nothing deleted: Snakemake in " in result.stderr and "Snakefile" in result.stderr
+
+
+@pytest.mark.parametrize("target,configfile,cores,needle", [
+    ("results/stray.h5", "config.yaml", "1", "No rule to produce results/stray.h5"),
+    ("results/made.h5", "missing.yaml", "1", "missing.yaml"),
+    ("results/made.h5", "config.yaml", "many", "--cores"),
+])
+def test_repair_that_snakemake_cannot_do_deletes_nothing(tmp_path, target, configfile, cores,
+                                                          needle):
+    """In a checkout, a file no rule makes, a configuration that is not there, or --cores
+    Snakemake refuses: the forced dry run fails first, and the file stays."""
+    (tmp_path / "Snakefile").write_text(
+        'rule made:\n    output: "results/made.h5"\n    shell: "exit 1"\n')
+    (tmp_path / "config.yaml").write_text("{}\n")
+    path = damaged(tmp_path, target.removeprefix("results/"))
+    result = verify("results", "--repair", "--configfile", configfile, "--cores", cores,
+                    cwd=tmp_path)
+    assert result.returncode == 2 and path.exists(), result.stderr
+    assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr

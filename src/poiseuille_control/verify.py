@@ -22,6 +22,7 @@ import argparse
 import base64
 import json
 import os
+import stat
 import subprocess
 import sys
 from collections.abc import Iterator, Sequence
@@ -114,14 +115,37 @@ def check(results: Path, root: Path | None = None) -> list[BadFile]:
     return sorted(damaged(results, root) + missing(results, root), key=lambda b: b.path)
 
 
-def repair(bad: Sequence[BadFile], root: Path, configfile: str, cores: str) -> int:
-    """Delete the bad files and rebuild them with Snakemake in ``root``; its exit status."""
-    for item in bad:
-        (root / item.path).unlink(missing_ok=True)
+class CannotRebuild(RuntimeError):
+    """Snakemake's dry run refuses the rebuild; ``str()`` is one line, its reason."""
+
+
+def rebuild_command(bad: Sequence[BadFile], root: Path, configfile: str,
+                    cores: str) -> list[str]:
+    """The Snakemake command that rebuilds the bad files in ``root``, once a forced dry run
+    of it has passed; raises :class:`CannotRebuild` if it does not.
+
+    Only a rebuild undoes a deletion, and Snakemake rebuilds only its own outputs, in a
+    checkout, with a configuration it accepts: a folder outside the workflow (``verify ~
+    --repair``, where every HDF5 file is unsealed), a file in ``results`` that no rule makes,
+    a missing --configfile or a bad --cores would otherwise lose the files.
+    """
     snakemake = Path(sys.executable).with_name("snakemake")
     # targets first: --configfile takes several values
     cmd = [str(snakemake), *[b.path for b in bad], "--cores", cores, "--configfile", configfile]
-    return subprocess.run(cmd, cwd=root).returncode
+    plan = subprocess.run([*cmd, "--dry-run", "--force"], cwd=root, capture_output=True,
+                          text=True)
+    if plan.returncode != 0:
+        said = [line.strip() for line in (plan.stdout + plan.stderr).splitlines() if line.strip()]
+        raise CannotRebuild(said[-1] if said else f"exit status {plan.returncode}")
+    return cmd
+
+
+def repair(bad: Sequence[BadFile], root: Path, command: Sequence[str]) -> int:
+    """Delete the bad files and rebuild them by ``command`` (:func:`rebuild_command`) in
+    ``root``; its exit status."""
+    for item in bad:
+        (root / item.path).unlink(missing_ok=True)
+    return subprocess.run(list(command), cwd=root).returncode
 
 
 def _relative(path: Path, root: Path) -> str:
@@ -147,10 +171,18 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def run(prog: str, args: argparse.Namespace) -> int:
     """One line per bad file on stdout; exit 1 if any is left (after ``--repair``: if the
-    rebuild failed or left one), 2 for a results folder that is not there."""
+    rebuild failed or left one), 2 for a results folder that is not there or a rebuild
+    Snakemake refuses (then nothing is deleted)."""
     results = Path(args.results)
-    if not results.is_dir():
-        print(f"{prog}: error: {args.results}: no such folder", file=sys.stderr)
+    try:
+        folder = stat.S_ISDIR(results.stat().st_mode)
+        problem = "is not a folder"
+    except (FileNotFoundError, NotADirectoryError):
+        folder, problem = False, "no such folder"
+    except OSError as err:
+        folder, problem = False, f"cannot be read ({err.strerror})"
+    if not folder:
+        print(f"{prog}: error: {args.results}: {problem}", file=sys.stderr)
         return EXIT_ERROR
     root = results.resolve().parent
     bad = check(results, root)
@@ -164,8 +196,14 @@ def run(prog: str, args: argparse.Namespace) -> int:
     if not args.repair:
         print(f"{prog}: {len(bad)} bad artefact(s); repair with: {remedy}", file=sys.stderr)
         return 1
+    try:
+        command = rebuild_command(bad, root, args.configfile, args.cores)
+    except CannotRebuild as err:
+        print(f"{prog}: error: nothing deleted: Snakemake in {root} cannot rebuild them: {err}",
+              file=sys.stderr)
+        return EXIT_ERROR
     print(f"{prog}: deleting and rebuilding {len(bad)} artefact(s)", file=sys.stderr)
-    if repair(bad, root, args.configfile, args.cores) != 0:
+    if repair(bad, root, command) != 0:
         print(f"{prog}: the rebuild failed (see Snakemake's message above)", file=sys.stderr)
         return 1
     left = check(results, root)
