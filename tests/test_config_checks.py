@@ -75,6 +75,14 @@ def test_load_yaml_refuses_python_objects(tmp_path):
 BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("lqr.weight", 1.0, "lqr: Additional properties"),
     ("N.production", 4, "N.production: 4 is less than"),
+    # YAML's 24.0 is a float: JSON Schema's integer would let it reach file names (N24.0)
+    ("N.production", 24.0, "N.production: 24.0 is not of type 'integer'"),
+    ("lqr.N_sweep", [12, 24.0], "lqr.N_sweep.1: 24.0 is not of type 'integer'"),
+    ("cfd.grid.ny", 24.0, "cfd.grid.ny: 24.0 is not of type 'integer'"),
+    ("cfd.runs.lqg", [1, 5625, 10000.0], "cfd.runs.lqg.2: 10000.0 is not of type 'integer'"),
+    ("studies.maps.alpha.num", 3.0, "studies.maps.alpha.num: 3.0 is not of type 'integer'"),
+    ("N.production", True, "N.production: True is not of type 'integer'"),
+    ("N.production", "24", "N.production: '24' is not of type 'integer'"),
     ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
     ("published", "../elsewhere/published.yaml",
      "published: '../elsewhere/published.yaml' lies outside the checkout"),
@@ -92,6 +100,9 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
     ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
     ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
+    # more time steps than a float counts (1e308 / dt overflows)
+    ("cfd.t_end", 1e308, "cfd.t_end: 1e+308 is not a whole number of time steps"),
+    ("linsim.t_end_lqr", 1e308, "linsim.t_end_lqr: 1e+308 is not a whole number of time steps"),
     ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
                                 "intervals cfd.dt * cfd.sample_every = 1"),
     # the convergence studies

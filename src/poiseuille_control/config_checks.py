@@ -83,10 +83,23 @@ def check_finite(value: Any, key: str = "") -> None:
         check_finite(item, f"{key}.{name}" if key else str(name))
 
 
+def _whole_int(checker: Any, instance: Any) -> bool:
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+# JSON Schema counts 24.0 as an integer, but YAML reads it as a float, and a float N or grid
+# size would reach file names ("N24.0", which no rule makes) and array shapes in a job.
+_VALIDATOR = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _whole_int),
+)
+
+
 def check_schema(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
-    """The first schema violation (in key order), as one line naming its key."""
+    """The first schema violation (in key order), as one line naming its key.  An integer
+    is written as one (24, not 24.0)."""
     errors = sorted(
-        jsonschema.Draft202012Validator(schema).iter_errors(cfg),
+        _VALIDATOR(schema).iter_errors(cfg),
         key=lambda e: [str(p) for p in e.absolute_path],
     )
     if errors:
@@ -116,6 +129,8 @@ def check_case(case: Mapping[str, float]) -> None:
 def whole_multiple(a: float, b: float) -> bool:
     """a is a whole number (>= 1) of b."""
     n = a / b
+    if not math.isfinite(n):  # a count beyond any float (1e308 / 0.5)
+        return False
     return round(n) >= 1 and abs(n - round(n)) <= 1e-9 * n
 
 
