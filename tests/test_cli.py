@@ -99,6 +99,9 @@ BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--r", "1e-12", "--system", "lqr"], "Riccati"),
     (["--r", "1e12", "--system", "lqr"], "Riccati"),
     (["--beta", "1e300"], "numerical overflow"),
+    # numpy's overflow warnings, then a solver's error: one line that names the overflow
+    (["--reynolds", "1e-308"], "numerical overflow (FloatingPointError: overflow encountered"),
+    (["--beta", "1e150"], "numerical overflow (FloatingPointError: overflow encountered"),
 ]
 
 
@@ -112,6 +115,18 @@ def test_bad_input_one_line_exit_2(args, needle):
     assert needle in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1, result.stderr
     assert result.stdout == ""
+
+
+@pytest.mark.parametrize("args", [
+    ["eigs", "--alpha", "0", "--beta", "1e150", "--reynolds", "5000", "--N", "12"],
+    # computed through an overflow: a meaningless omega_peak (about 1e287), no error raised
+    ["response", "--alpha", "0", "--beta", "2.044", "--reynolds", "1e-300", "--N", "12"],
+], ids=["eigs", "response"])
+def test_overflow_in_the_numerics_is_one_line_and_no_result(args):
+    result = run(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.splitlines() == [result.stderr.strip()], result.stderr
+    assert "error: numerical overflow (FloatingPointError: overflow encountered" in result.stderr
 
 
 def test_reader_closing_the_pipe_stops_with_one_line():

@@ -3,7 +3,8 @@ verify} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
-residual threshold (sections 6.1-6.2), numerical overflow, or running out of memory.
+residual threshold (sections 6.1-6.2), numerical overflow (raised, or numpy's warning:
+then no result is printed), or running out of memory.
 N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
 50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
 output goes away (``... | head``) the command stops with one line and status 141, as a
@@ -21,6 +22,7 @@ import argparse
 import json
 import math
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -338,17 +340,38 @@ def main(argv: Sequence[str] | None = None) -> int:
         return verify.run(parser.prog, args)
     from threadpoolctl import threadpool_limits
 
+    caught: list[warnings.WarningMessage] = []
     try:
-        with threadpool_limits(1):
+        with threadpool_limits(1), warnings.catch_warnings(record=True) as caught:
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
                       "min-growth": _min_growth, "response": _response}[args.command](args)
+        overflow = _overflow(caught)
+        if overflow is not None:  # a result computed through an overflow is no result
+            raise FloatingPointError(overflow)
     # ValueError: combinations the parser cannot see, UnstableSystemError, LinAlgError;
     # RuntimeError: RiccatiAccuracyError (residual above the paper's threshold, section 6.1).
     except (ValueError, RuntimeError, ArithmeticError, MemoryError) as err:
+        overflow = _overflow(caught)
+        if overflow is not None and not isinstance(err, ArithmeticError):
+            # numpy's overflow warning is the cause ("array must not contain infs or NaNs")
+            err = FloatingPointError(f"{overflow}, then: {' '.join(str(err).split())}")
         parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog}: interrupted\n")
+    for w in caught:  # any other warning is shown as it would have been
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
     return emit(parser.prog, _lines(args, result))
+
+
+def _overflow(caught: Sequence[warnings.WarningMessage]) -> str | None:
+    """The first of numpy's floating-point warnings (overflow, invalid value, division by
+    zero) among ``caught``: out-of-range parameters (R = 1e-308, beta = 1e150) make
+    infinities that end in a solver's error or in a meaningless result."""
+    for w in caught:
+        if issubclass(w.category, RuntimeWarning) and any(
+                word in str(w.message) for word in ("overflow", "invalid value", "divide by zero")):
+            return str(w.message)
+    return None
 
 
 if __name__ == "__main__":
