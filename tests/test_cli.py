@@ -91,6 +91,7 @@ BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--r", "0", "--system", "lqr"], "r must be > 0"),
     (["--system", "lqg"], "invalid choice: 'lqg'"),
     (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
+    (["--beta", "1e-300"], "alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows to 0"),
     # errors of the computation, not of the parser, are one line too
     (["--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "30"],
      "not asymptotically stable"),  # UnstableSystemError (Orszag's unstable mode)

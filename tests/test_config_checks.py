@@ -92,6 +92,7 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
     ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
     ("case.beta", 0.0, "case: alpha = beta = 0 is no wave"),
+    ("case.beta", 1e-300, "case: alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows"),
     ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
     ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
     ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),

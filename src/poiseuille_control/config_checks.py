@@ -120,10 +120,14 @@ def check_published(path: str, root: Path) -> dict:
 
 
 def check_case(case: Mapping[str, float]) -> None:
-    """A wave: alpha = beta = 0 is the mean flow, which no stage models (k^2 = 0, section 3)."""
+    """A wave: alpha = beta = 0 is the mean flow, which no stage models (k^2 = 0, section 3),
+    and so is a k^2 that underflows to 0 (alpha = 1e-300): the model's job would refuse it."""
     if case["alpha"] == 0 and case["beta"] == 0:
         raise ConfigError("case", "alpha = beta = 0 is no wave (k^2 = alpha^2 + beta^2 = 0): "
                           "give alpha or beta a non-zero value")
+    if case["alpha"] ** 2 + case["beta"] ** 2 == 0:
+        raise ConfigError("case", f"alpha = {case['alpha']!r}, beta = {case['beta']!r}: k^2 = "
+                          "alpha^2 + beta^2 underflows to 0, no wave in floating point")
 
 
 def whole_multiple(a: float, b: float) -> bool:

@@ -106,8 +106,11 @@ class FlowParameters:
                 raise ValueError(f"{name} must be finite, got {value!r}")
         if self.reynolds <= 0:
             raise ValueError(f"reynolds must be > 0, got {self.reynolds}")
-        if self.alpha**2 + self.beta**2 == 0:
+        if self.alpha == 0 and self.beta == 0:
             raise ValueError("alpha and beta cannot both be zero (k^2 = alpha^2 + beta^2 = 0)")
+        if self.k2 == 0:
+            raise ValueError(f"alpha = {self.alpha!r}, beta = {self.beta!r}: k^2 = alpha^2 + "
+                             "beta^2 underflows to 0, no wave in floating point")
 
     @property
     def k2(self) -> float:
