@@ -6,6 +6,7 @@ definitions:
   N:
     type: integer
     minimum: 8
+    maximum: 400   # the command line's ceiling (cli.N_MAX): the cost grows as N^3
   N_list:
     type: array
     items: {$ref: "#/definitions/N"}

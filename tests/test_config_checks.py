@@ -75,6 +75,8 @@ def test_load_yaml_refuses_python_objects(tmp_path):
 BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("lqr.weight", 1.0, "lqr: Additional properties"),
     ("N.production", 4, "N.production: 4 is less than"),
+    ("N.production", 5000, "N.production: 5000 is greater than the maximum of 400"),
+    ("studies.min_growth.N_values", [10, 5000], "studies.min_growth.N_values.1: 5000 is greater"),
     # YAML's 24.0 is a float: JSON Schema's integer would let it reach file names (N24.0)
     ("N.production", 24.0, "N.production: 24.0 is not of type 'integer'"),
     ("lqr.N_sweep", [12, 24.0], "lqr.N_sweep.1: 24.0 is not of type 'integer'"),
@@ -148,6 +150,14 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
                          ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
 def test_bad_config_is_refused_in_one_line_naming_the_key(key, value, needle):
     assert needle in refusal(changed(key, value))
+
+
+def test_the_schemas_degrees_are_the_command_lines():
+    """One range of N for the workflow and the command line (cli.N_MIN ... cli.N_MAX)."""
+    from poiseuille_control.cli import N_MAX, N_MIN
+
+    N = load_yaml(REPO / "config" / "schema.yaml")["definitions"]["N"]
+    assert (N["minimum"], N["maximum"]) == (N_MIN, N_MAX)
 
 
 def test_every_table3_row_needs_its_run(published):
