@@ -12,7 +12,8 @@ from poiseuille_control.cli import main
 
 def run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "poiseuille_control", *args], capture_output=True, text=True
+        [sys.executable, "-m", "poiseuille_control", *args], capture_output=True, text=True,
+        timeout=300,  # a refusal takes a second: a command that runs on fails, not hangs
     )
 
 
@@ -128,6 +129,18 @@ def test_overflow_in_the_numerics_is_one_line_and_no_result(args):
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr.splitlines() == [result.stderr.strip()], result.stderr
     assert "error: numerical overflow (FloatingPointError: overflow encountered" in result.stderr
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--grid", "1"], "grid must be >= 2, got 1"),
+    (["--grid", "100000"], "grid must be <= 100"),  # 10^10 bounds: it ran for days
+    (["--N", "401"], "N must be <= 400"),
+    (["--alpha-max", "0"], "alpha-max must be > 0"),
+])
+def test_optimal_bad_input_one_line_exit_2(extra, needle):
+    result = run("optimal", "--reynolds", "1000", "--N", "12", *extra)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
 
 
 def test_reader_closing_the_pipe_stops_with_one_line():

@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     from .model import PlantModel
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
+GRID_MAX = 100  # optimal's starting grid: GRID_MAX^2 = 10^4 bounds, about 20 min at N = 40
 
 
 def _finite_float(name: str):
@@ -79,6 +80,14 @@ def _degree(text: str) -> int:
             f"N must be <= {N_MAX} (the cost grows as N^3; N = 400 takes about a minute), "
             f"got {value}"
         )
+    return value
+
+
+def _grid(text: str) -> int:
+    value = _integer("grid", 2)(text)
+    if value > GRID_MAX:
+        raise argparse.ArgumentTypeError(
+            f"grid must be <= {GRID_MAX} (grid^2 bounds: {GRID_MAX} is 10^4 of them), got {value}")
     return value
 
 
@@ -215,8 +224,9 @@ def _add_optimal_parser(sub) -> None:
     optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
     optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)
     optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
-    optimal.add_argument("--grid", type=_integer("grid", 2), default=9,
-                         help="points per axis of the starting grid (from 0 to the maximum)")
+    optimal.add_argument("--grid", type=_grid, default=9,
+                         help="points per axis of the starting grid (from 0 to the maximum), "
+                              f"2 <= grid <= {GRID_MAX}")
     optimal.add_argument("--discretisation", choices=DISCRETISATIONS, default=DISCRETISATIONS[0])
     optimal.add_argument("--json", action="store_true", help="print JSON")
 
