@@ -38,7 +38,8 @@ definitions:
     properties:
       ny: {type: integer, minimum: 8}
       nz: {type: integer, minimum: 4}
-      stretching: {type: number, minimum: 0}
+      # tanh clustering (cfd/grid.py); from about 20 the wall cells are zero wide in floats
+      stretching: {type: number, minimum: 0, maximum: 10}
 required: [case, outputs, discretisation, shear_stress, threads, published, N, energy, lqr, lqe, lqg,
            linsim, modes, cfd, studies]
 properties:

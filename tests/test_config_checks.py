@@ -97,6 +97,11 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("case.beta", 1e-300, "case: alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows"),
     ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
     ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
+    # tanh(40 xi) / tanh(40) is 1 in floats near the wall: cells of zero width, NaN in the CFD
+    ("cfd.grid.stretching", 40.0, "cfd.grid.stretching: 40.0 is greater than the maximum of 10"),
+    ("cfd.convergence.grids.1.stretching", 40.0,
+     "cfd.convergence.grids.1.stretching: 40.0 is greater than the maximum of 10"),
+    ("cfd.grid.stretching", -1.0, "cfd.grid.stretching: -1.0 is less than the minimum of 0"),
     ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
     ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
     ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
