@@ -87,6 +87,7 @@ properties:
         type: array
         items: {$ref: "#/definitions/positive"}
         minItems: 1
+        uniqueItems: true
       N_sweep: {$ref: "#/definitions/N_list"}
   lqe:
     type: object
@@ -98,6 +99,7 @@ properties:
         type: array
         items: {$ref: "#/definitions/positive"}
         minItems: 1
+        uniqueItems: true
       N_sweep: {$ref: "#/definitions/N_list"}
       theta_est: {enum: [E_est, E_error]}
       process_noise: {enum: [tuned, tuned-outer, uniform]}

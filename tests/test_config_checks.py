@@ -96,6 +96,9 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("case.beta", 0.0, "case: alpha = beta = 0 is no wave"),
     ("case.beta", 1e-300, "case: alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows"),
     ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
+    # a repeated weight is the same design twice (as in every other list of the config)
+    ("lqr.r_sweep", [8, 128, 8], "lqr.r_sweep: [8, 128, 8] has non-unique elements"),
+    ("lqe.s_sweep", [0.0625, 0.0625], "lqe.s_sweep: [0.0625, 0.0625] has non-unique elements"),
     ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
     # tanh(40 xi) / tanh(40) is 1 in floats near the wall: cells of zero width, NaN in the CFD
     ("cfd.grid.stretching", 40.0, "cfd.grid.stretching: 40.0 is greater than the maximum of 10"),
