@@ -148,3 +148,18 @@ def test_repair_that_snakemake_cannot_do_deletes_nothing(tmp_path, target, confi
                     cwd=tmp_path)
     assert result.returncode == 2 and path.exists(), result.stderr
     assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
+
+
+def test_repair_that_snakemake_can_do_rebuilds_the_file(tmp_path):
+    """The dry run passes where the rebuild can be done: the damaged file is rebuilt."""
+    (tmp_path / "Snakefile").write_text(
+        'rule made:\n    output: "results/made.h5"\n    run:\n'
+        "        import numpy as np\n"
+        "        from poiseuille_control.artefacts import write_h5\n"
+        '        write_h5(output[0], {"x": np.arange(3.0)}, {})\n')
+    (tmp_path / "config.yaml").write_text("{}\n")
+    path = damaged(tmp_path, "made.h5")
+    result = verify("results", "--repair", "--configfile", "config.yaml", "--cores", "1",
+                    cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert path.exists() and check(tmp_path / "results") == []
