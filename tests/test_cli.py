@@ -143,6 +143,35 @@ def test_optimal_bad_input_one_line_exit_2(extra, needle):
     assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
 
 
+FLOW = ["--alpha", "0", "--beta", "2.044", "--reynolds", "5000", "--N", "12"]
+UNUSED_WEIGHTS = [  # a weight the chosen system ignores: refused, not silently dropped
+    (["bound", *FLOW, "--r", "5"], "--r 5 is not used with --system ol"),
+    (["optimal", "--reynolds", "1000", "--N", "12", "--r", "5"],
+     "--r 5 is not used with --system ol"),
+    (["response", *FLOW, "--s", "0.5"], "--s 0.5 is not used with --system ol"),
+    (["response", *FLOW, "--system", "lqr", "--s", "0.5"], "--s 0.5 is not used with --system lqr"),
+    (["response", *FLOW, "--r", "5"], "--r 5 is not used with --system ol"),
+    (["min-growth", *FLOW, "--s", "0.5"], "--s 0.5 is not used without --estimator"),
+    (["min-growth", *FLOW, "--estimator", "--r", "5"], "--r 5 is not used with --estimator"),
+]
+
+
+@pytest.mark.parametrize("args,needle", UNUSED_WEIGHTS,
+                         ids=[f"{a[0]}: {needle}" for a, needle in UNUSED_WEIGHTS])
+def test_a_weight_the_system_does_not_use_is_refused(args, needle):
+    result = run(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
+
+
+def test_the_weights_default_to_the_papers(capsys):
+    """Unset, r and s are the paper's 128 and 2^-6: the same loop as when given."""
+    main(["response", *FLOW, "--system", "lqg", "--json"])
+    unset = json.loads(capsys.readouterr().out)
+    main(["response", *FLOW, "--system", "lqg", "--r", "128", "--s", "0.015625", "--json"])
+    assert json.loads(capsys.readouterr().out) == unset
+
+
 def test_reader_closing_the_pipe_stops_with_one_line():
     """`eigs ... | head -1`: no BrokenPipeError traceback, one line, SIGPIPE's status 141."""
     proc = subprocess.Popen(

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
 GRID_MAX = 100  # optimal's starting grid: GRID_MAX^2 = 10^4 bounds, about 20 min at N = 40
+R_DEFAULT, S_DEFAULT = 128.0, 2.0**-6  # the paper's LQR and LQE weights (section 6)
 
 
 def _finite_float(name: str):
@@ -112,7 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     bound = sub.add_parser("bound", help="diachronic transient energy bound theta and t_max")
     _flow_arguments(bound)
     bound.add_argument("--system", choices=("ol", "lqr"), default="ol")
-    bound.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    bound.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
     bound.add_argument("--N-study", action="store_true",
                        help="also at 2N/3 and N/2: the N result's uncertainty (Richardson)")
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
@@ -221,7 +223,8 @@ def _add_optimal_parser(sub) -> None:
     optimal.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
     optimal.add_argument("--N", type=_degree, required=True, help="Chebyshev degree")
     optimal.add_argument("--system", choices=("ol", "lqr"), default="ol")
-    optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    optimal.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
     optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)
     optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
     optimal.add_argument("--grid", type=_grid, default=9,
@@ -263,9 +266,11 @@ def _add_min_growth_parser(sub) -> None:
                              "min_growth.DEFAULT_ORDER)")
     design.add_argument("--estimator", action="store_true",
                         help="design the estimator gain L (theta_Error of A - LC) instead")
-    design.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
-    design.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
-                        help="LQE measurement noise weight (tuned-outer process noise)")
+    design.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
+    design.add_argument("--s", type=_positive_float("s"), default=None,
+                        help="with --estimator: LQE measurement noise weight (tuned-outer "
+                             f"process noise; default {S_DEFAULT:g})")
 
 
 def _min_growth(args: argparse.Namespace) -> dict:
@@ -325,10 +330,11 @@ def _add_response_parser(sub) -> None:
                               description=RESPONSE_HELP)
     _flow_arguments(response)
     response.add_argument("--system", choices=("ol", "lqr", "lqg"), default="ol")
-    response.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
-    response.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
+    response.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
+    response.add_argument("--s", type=_positive_float("s"), default=None,
                           help="LQE measurement-noise weight (lqg; process noise tuned-outer, "
-                               "both wall shear stresses measured)")
+                               f"both wall shear stresses measured; default {S_DEFAULT:g})")
 
 
 def _response(args: argparse.Namespace) -> dict:
@@ -343,11 +349,33 @@ def _response(args: argparse.Namespace) -> dict:
             "h2": result.h2}
 
 
+def _weights(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Refuse a weight the chosen system does not use (it would be ignored without a word:
+    ``bound --r 5`` is the open loop), then fill in the defaults."""
+    if args.command == "min-growth":
+        name, where = ("r", "with --estimator") if args.estimator else ("s", "without --estimator")
+        value = getattr(args, name)
+        if value is not None:
+            parser.error(f"--{name} {value:g} is not used {where}: --r is the state feedback's "
+                         "weight, --s the estimator's")
+    elif args.command in ("bound", "optimal", "response"):
+        uses = {"r": ("lqr", "lqg") if args.command == "response" else ("lqr",), "s": ("lqg",)}
+        for name, systems in uses.items():
+            value = getattr(args, name, None)
+            if value is not None and args.system not in systems:
+                parser.error(f"--{name} {value:g} is not used with --system {args.system}: it "
+                             f"applies to --system {' and '.join(systems)} only")
+    for name, default in (("r", R_DEFAULT), ("s", S_DEFAULT)):
+        if getattr(args, name, default) is None:
+            setattr(args, name, default)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command == "verify":
         return verify.run(parser.prog, args)
+    _weights(parser, args)
     from threadpoolctl import threadpool_limits
 
     caught: list[warnings.WarningMessage] = []
