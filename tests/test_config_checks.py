@@ -89,6 +89,7 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("published", "../elsewhere/published.yaml",
      "published: '../elsewhere/published.yaml' lies outside the checkout"),
     ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
+    ("published", "data", "published: 'data' is a folder, not a file"),
     # values the schema accepts but that make nonsense
     ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
     ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),

@@ -115,7 +115,8 @@ def check_published(path: str, root: Path) -> dict:
     if not Path(path).resolve().is_relative_to(root):
         raise ConfigError("published", f"{path!r} lies outside the checkout {root}")
     if not Path(path).is_file():
-        raise ConfigError("published", f"{path!r} does not exist")
+        problem = "is a folder, not a file" if Path(path).is_dir() else "does not exist"
+        raise ConfigError("published", f"{path!r} {problem}")
     return load_yaml(path)
 
 
