@@ -13,7 +13,8 @@ Snakemake rebuilds only the files some job still needs.  This pass finds the res
 
 It prints one line per bad file.  ``--repair`` deletes the bad files and rebuilds them (and
 whatever the rebuild makes out of date) by running Snakemake with them as targets, so that the
-next ``make paper`` (or whichever run made them) is complete and identical to a clean run.
+next ``make paper`` (or whichever run made them) is complete and identical to a clean run; it
+deletes nothing unless a forced dry run of that rebuild passes (:func:`rebuild_command`).
 """
 
 from __future__ import annotations
