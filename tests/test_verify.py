@@ -96,6 +96,10 @@ def test_the_command_prints_one_line_per_bad_file_and_the_remedy(tmp_path):
         "poiseuille_control verify results --repair --configfile config/quick.yaml"]
     result = verify("nowhere", cwd=tmp_path)
     assert result.returncode == 2 and result.stderr.count("\n") == 1 and "nowhere" in result.stderr
+    # an empty path (an unset "$RESULTS") is no folder, not the working folder
+    result = verify("", cwd=tmp_path / "results")
+    assert result.returncode == 2 and result.stderr.splitlines() == [
+        "poiseuille-control: error: the results folder is an empty path"]
 
 
 def test_a_results_path_that_is_no_folder_is_one_line(tmp_path, monkeypatch):

@@ -175,6 +175,9 @@ def run(prog: str, args: argparse.Namespace) -> int:
     rebuild failed or left one), 2 for a results folder that is not there or a rebuild
     Snakemake refuses (then nothing is deleted)."""
     results = Path(args.results)
+    if not args.results:  # Path("") is the working folder: an unset "$RESULTS"
+        print(f"{prog}: error: the results folder is an empty path", file=sys.stderr)
+        return EXIT_ERROR
     try:
         folder = stat.S_ISDIR(results.stat().st_mode)
         problem = "is not a folder"
