@@ -6,6 +6,7 @@ definitions:
   N:
     type: integer
     minimum: 8
+    maximum: 400   # the command line's ceiling (cli.N_MAX): the cost grows as N^3
   N_list:
     type: array
     items: {$ref: "#/definitions/N"}
@@ -37,7 +38,8 @@ definitions:
     properties:
       ny: {type: integer, minimum: 8}
       nz: {type: integer, minimum: 4}
-      stretching: {type: number, minimum: 0}
+      # tanh clustering (cfd/grid.py); from about 20 the wall cells are zero wide in floats
+      stretching: {type: number, minimum: 0, maximum: 10}
 required: [case, outputs, discretisation, shear_stress, threads, published, N, energy, lqr, lqe, lqg,
            linsim, modes, cfd, studies]
 properties:
@@ -85,6 +87,7 @@ properties:
         type: array
         items: {$ref: "#/definitions/positive"}
         minItems: 1
+        uniqueItems: true
       N_sweep: {$ref: "#/definitions/N_list"}
   lqe:
     type: object
@@ -96,6 +99,7 @@ properties:
         type: array
         items: {$ref: "#/definitions/positive"}
         minItems: 1
+        uniqueItems: true
       N_sweep: {$ref: "#/definitions/N_list"}
       theta_est: {enum: [E_est, E_error]}
       process_noise: {enum: [tuned, tuned-outer, uniform]}

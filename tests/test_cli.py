@@ -12,7 +12,8 @@ from poiseuille_control.cli import main
 
 def run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "poiseuille_control", *args], capture_output=True, text=True
+        [sys.executable, "-m", "poiseuille_control", *args], capture_output=True, text=True,
+        timeout=300,  # a refusal takes a second: a command that runs on fails, not hangs
     )
 
 
@@ -91,6 +92,7 @@ BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--r", "0", "--system", "lqr"], "r must be > 0"),
     (["--system", "lqg"], "invalid choice: 'lqg'"),
     (["--beta", "0", "--alpha", "0"], "cannot both be zero"),
+    (["--beta", "1e-300"], "alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows to 0"),
     # errors of the computation, not of the parser, are one line too
     (["--alpha", "1", "--beta", "0", "--reynolds", "10000", "--N", "30"],
      "not asymptotically stable"),  # UnstableSystemError (Orszag's unstable mode)
@@ -99,6 +101,9 @@ BAD_INPUTS = [  # (arguments over the base case, what the one line must say)
     (["--r", "1e-12", "--system", "lqr"], "Riccati"),
     (["--r", "1e12", "--system", "lqr"], "Riccati"),
     (["--beta", "1e300"], "numerical overflow"),
+    # numpy's overflow warnings, then a solver's error: one line that names the overflow
+    (["--reynolds", "1e-308"], "numerical overflow (FloatingPointError: overflow encountered"),
+    (["--beta", "1e150"], "numerical overflow (FloatingPointError: overflow encountered"),
 ]
 
 
@@ -112,6 +117,59 @@ def test_bad_input_one_line_exit_2(args, needle):
     assert needle in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1, result.stderr
     assert result.stdout == ""
+
+
+@pytest.mark.parametrize("args", [
+    ["eigs", "--alpha", "0", "--beta", "1e150", "--reynolds", "5000", "--N", "12"],
+    # computed through an overflow: a meaningless omega_peak (about 1e287), no error raised
+    ["response", "--alpha", "0", "--beta", "2.044", "--reynolds", "1e-300", "--N", "12"],
+], ids=["eigs", "response"])
+def test_overflow_in_the_numerics_is_one_line_and_no_result(args):
+    result = run(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.splitlines() == [result.stderr.strip()], result.stderr
+    assert "error: numerical overflow (FloatingPointError: overflow encountered" in result.stderr
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--grid", "1"], "grid must be >= 2, got 1"),
+    (["--grid", "100000"], "grid must be <= 100"),  # 10^10 bounds: it ran for days
+    (["--N", "401"], "N must be <= 400"),
+    (["--alpha-max", "0"], "alpha-max must be > 0"),
+])
+def test_optimal_bad_input_one_line_exit_2(extra, needle):
+    result = run("optimal", "--reynolds", "1000", "--N", "12", *extra)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
+
+
+FLOW = ["--alpha", "0", "--beta", "2.044", "--reynolds", "5000", "--N", "12"]
+UNUSED_WEIGHTS = [  # a weight the chosen system ignores: refused, not silently dropped
+    (["bound", *FLOW, "--r", "5"], "--r 5 is not used with --system ol"),
+    (["optimal", "--reynolds", "1000", "--N", "12", "--r", "5"],
+     "--r 5 is not used with --system ol"),
+    (["response", *FLOW, "--s", "0.5"], "--s 0.5 is not used with --system ol"),
+    (["response", *FLOW, "--system", "lqr", "--s", "0.5"], "--s 0.5 is not used with --system lqr"),
+    (["response", *FLOW, "--r", "5"], "--r 5 is not used with --system ol"),
+    (["min-growth", *FLOW, "--s", "0.5"], "--s 0.5 is not used without --estimator"),
+    (["min-growth", *FLOW, "--estimator", "--r", "5"], "--r 5 is not used with --estimator"),
+]
+
+
+@pytest.mark.parametrize("args,needle", UNUSED_WEIGHTS,
+                         ids=[f"{a[0]}: {needle}" for a, needle in UNUSED_WEIGHTS])
+def test_a_weight_the_system_does_not_use_is_refused(args, needle):
+    result = run(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.count("\n") == 1 and needle in result.stderr, result.stderr
+
+
+def test_the_weights_default_to_the_papers(capsys):
+    """Unset, r and s are the paper's 128 and 2^-6: the same loop as when given."""
+    main(["response", *FLOW, "--system", "lqg", "--json"])
+    unset = json.loads(capsys.readouterr().out)
+    main(["response", *FLOW, "--system", "lqg", "--r", "128", "--s", "0.015625", "--json"])
+    assert json.loads(capsys.readouterr().out) == unset
 
 
 def test_reader_closing_the_pipe_stops_with_one_line():

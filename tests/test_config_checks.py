@@ -75,23 +75,46 @@ def test_load_yaml_refuses_python_objects(tmp_path):
 BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("lqr.weight", 1.0, "lqr: Additional properties"),
     ("N.production", 4, "N.production: 4 is less than"),
+    ("N.production", 5000, "N.production: 5000 is greater than the maximum of 400"),
+    ("studies.min_growth.N_values", [10, 5000], "studies.min_growth.N_values.1: 5000 is greater"),
+    # YAML's 24.0 is a float: JSON Schema's integer would let it reach file names (N24.0)
+    ("N.production", 24.0, "N.production: 24.0 is not of type 'integer'"),
+    ("lqr.N_sweep", [12, 24.0], "lqr.N_sweep.1: 24.0 is not of type 'integer'"),
+    ("cfd.grid.ny", 24.0, "cfd.grid.ny: 24.0 is not of type 'integer'"),
+    ("cfd.runs.lqg", [1, 5625, 10000.0], "cfd.runs.lqg.2: 10000.0 is not of type 'integer'"),
+    ("studies.maps.alpha.num", 3.0, "studies.maps.alpha.num: 3.0 is not of type 'integer'"),
+    ("N.production", True, "N.production: True is not of type 'integer'"),
+    ("N.production", "24", "N.production: '24' is not of type 'integer'"),
     ("lqe.process_noise", "white", "lqe.process_noise: 'white'"),
     ("published", "../elsewhere/published.yaml",
      "published: '../elsewhere/published.yaml' lies outside the checkout"),
     ("published", "data/missing.yaml", "published: 'data/missing.yaml' does not exist"),
+    ("published", "data", "published: 'data' is a folder, not a file"),
     # values the schema accepts but that make nonsense
     ("case.reynolds", float("nan"), "case.reynolds: nan is not a finite number"),
     ("case.reynolds", float("inf"), "case.reynolds: inf is not a finite number"),
     ("case.beta", float("-inf"), "case.beta: -inf is not a finite number"),
     ("case.beta", 0.0, "case: alpha = beta = 0 is no wave"),
+    ("case.beta", 1e-300, "case: alpha = 0.0, beta = 1e-300: k^2 = alpha^2 + beta^2 underflows"),
     ("lqr.r_sweep.1", float("nan"), "lqr.r_sweep.1: nan is not a finite number"),
+    # a repeated weight is the same design twice (as in every other list of the config)
+    ("lqr.r_sweep", [8, 128, 8], "lqr.r_sweep: [8, 128, 8] has non-unique elements"),
+    ("lqe.s_sweep", [0.0625, 0.0625], "lqe.s_sweep: [0.0625, 0.0625] has non-unique elements"),
     ("cfd.grid.stretching", float("inf"), "cfd.grid.stretching: inf is not a finite number"),
+    # tanh(40 xi) / tanh(40) is 1 in floats near the wall: cells of zero width, NaN in the CFD
+    ("cfd.grid.stretching", 40.0, "cfd.grid.stretching: 40.0 is greater than the maximum of 10"),
+    ("cfd.convergence.grids.1.stretching", 40.0,
+     "cfd.convergence.grids.1.stretching: 40.0 is greater than the maximum of 10"),
+    ("cfd.grid.stretching", -1.0, "cfd.grid.stretching: -1.0 is less than the minimum of 0"),
     ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
     ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
     ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),
     ("linsim.t_end_lqr", 300.0, "linsim.t_end_lqr: 300 is shorter than linsim.t_end = 600"),
     ("linsim.t_end_lqr", 4000.2, "linsim.t_end_lqr: 4000.2 is not a whole number of time steps"),
     ("cfd.table_window", 600.0, "cfd.t_end: 300 is shorter than cfd.table_window = 600"),
+    # more time steps than a float counts (1e308 / dt overflows)
+    ("cfd.t_end", 1e308, "cfd.t_end: 1e+308 is not a whole number of time steps"),
+    ("linsim.t_end_lqr", 1e308, "linsim.t_end_lqr: 1e+308 is not a whole number of time steps"),
     ("cfd.table_window", 150.5, "cfd.table_window: 150.5 is not a whole number of sample "
                                 "intervals cfd.dt * cfd.sample_every = 1"),
     # the convergence studies
@@ -136,6 +159,14 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
                          ids=[f"{key}={value}" for key, value, _ in BAD_CONFIGS])
 def test_bad_config_is_refused_in_one_line_naming_the_key(key, value, needle):
     assert needle in refusal(changed(key, value))
+
+
+def test_the_schemas_degrees_are_the_command_lines():
+    """One range of N for the workflow and the command line (cli.N_MIN ... cli.N_MAX)."""
+    from poiseuille_control.cli import N_MAX, N_MIN
+
+    N = load_yaml(REPO / "config" / "schema.yaml")["definitions"]["N"]
+    assert (N["minimum"], N["maximum"]) == (N_MIN, N_MAX)
 
 
 def test_every_table3_row_needs_its_run(published):

@@ -3,7 +3,8 @@ verify} ...`` (section 5).
 
 Every failure gives one line on stderr and exit status 2 (argparse's convention): bad
 arguments, an unstable system (infinite bound), a Riccati solution that misses the paper's
-residual threshold (sections 6.1-6.2), numerical overflow, or running out of memory.
+residual threshold (sections 6.1-6.2), numerical overflow (raised, or numpy's warning:
+then no result is printed), or running out of memory.
 N is at most ``N_MAX`` = 400: the cost grows as N^3 (bound: N = 200 about 6 s, 400 about
 50 s, 800 several minutes), and the paper's production N is 100.  When the reader of the
 output goes away (``... | head``) the command stops with one line and status 141, as a
@@ -21,6 +22,7 @@ import argparse
 import json
 import math
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -32,6 +34,8 @@ if TYPE_CHECKING:
     from .model import PlantModel
 
 N_MIN, N_MAX = 8, 400  # documented ceiling: see the module docstring
+GRID_MAX = 100  # optimal's starting grid: GRID_MAX^2 = 10^4 bounds, about 20 min at N = 40
+R_DEFAULT, S_DEFAULT = 128.0, 2.0**-6  # the paper's LQR and LQE weights (section 6)
 
 
 def _finite_float(name: str):
@@ -80,6 +84,14 @@ def _degree(text: str) -> int:
     return value
 
 
+def _grid(text: str) -> int:
+    value = _integer("grid", 2)(text)
+    if value > GRID_MAX:
+        raise argparse.ArgumentTypeError(
+            f"grid must be <= {GRID_MAX} (grid^2 bounds: {GRID_MAX} is 10^4 of them), got {value}")
+    return value
+
+
 def _flow_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--alpha", type=_finite_float("alpha"), required=True)
     parser.add_argument("--beta", type=_finite_float("beta"), required=True)
@@ -101,7 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     bound = sub.add_parser("bound", help="diachronic transient energy bound theta and t_max")
     _flow_arguments(bound)
     bound.add_argument("--system", choices=("ol", "lqr"), default="ol")
-    bound.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    bound.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
     bound.add_argument("--N-study", action="store_true",
                        help="also at 2N/3 and N/2: the N result's uncertainty (Richardson)")
     eigs = sub.add_parser("eigs", help="eigenvalues of the control-by-velocity model")
@@ -210,11 +223,13 @@ def _add_optimal_parser(sub) -> None:
     optimal.add_argument("--reynolds", type=_positive_float("reynolds"), required=True)
     optimal.add_argument("--N", type=_degree, required=True, help="Chebyshev degree")
     optimal.add_argument("--system", choices=("ol", "lqr"), default="ol")
-    optimal.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
+    optimal.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
     optimal.add_argument("--alpha-max", type=_positive_float("alpha-max"), default=2.0)
     optimal.add_argument("--beta-max", type=_positive_float("beta-max"), default=4.0)
-    optimal.add_argument("--grid", type=_integer("grid", 2), default=9,
-                         help="points per axis of the starting grid (from 0 to the maximum)")
+    optimal.add_argument("--grid", type=_grid, default=9,
+                         help="points per axis of the starting grid (from 0 to the maximum), "
+                              f"2 <= grid <= {GRID_MAX}")
     optimal.add_argument("--discretisation", choices=DISCRETISATIONS, default=DISCRETISATIONS[0])
     optimal.add_argument("--json", action="store_true", help="print JSON")
 
@@ -251,9 +266,11 @@ def _add_min_growth_parser(sub) -> None:
                              "min_growth.DEFAULT_ORDER)")
     design.add_argument("--estimator", action="store_true",
                         help="design the estimator gain L (theta_Error of A - LC) instead")
-    design.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
-    design.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
-                        help="LQE measurement noise weight (tuned-outer process noise)")
+    design.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
+    design.add_argument("--s", type=_positive_float("s"), default=None,
+                        help="with --estimator: LQE measurement noise weight (tuned-outer "
+                             f"process noise; default {S_DEFAULT:g})")
 
 
 def _min_growth(args: argparse.Namespace) -> dict:
@@ -313,10 +330,11 @@ def _add_response_parser(sub) -> None:
                               description=RESPONSE_HELP)
     _flow_arguments(response)
     response.add_argument("--system", choices=("ol", "lqr", "lqg"), default="ol")
-    response.add_argument("--r", type=_positive_float("r"), default=128.0, help="LQR weight")
-    response.add_argument("--s", type=_positive_float("s"), default=2.0**-6,
+    response.add_argument("--r", type=_positive_float("r"), default=None,
+                        help=f"LQR weight (default {R_DEFAULT:g})")
+    response.add_argument("--s", type=_positive_float("s"), default=None,
                           help="LQE measurement-noise weight (lqg; process noise tuned-outer, "
-                               "both wall shear stresses measured)")
+                               f"both wall shear stresses measured; default {S_DEFAULT:g})")
 
 
 def _response(args: argparse.Namespace) -> dict:
@@ -331,24 +349,67 @@ def _response(args: argparse.Namespace) -> dict:
             "h2": result.h2}
 
 
+def _weights(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Refuse a weight the chosen system does not use (it would be ignored without a word:
+    ``bound --r 5`` is the open loop), then fill in the defaults."""
+    if args.command == "min-growth":
+        name, where = ("r", "with --estimator") if args.estimator else ("s", "without --estimator")
+        value = getattr(args, name)
+        if value is not None:
+            parser.error(f"--{name} {value:g} is not used {where}: --r is the state feedback's "
+                         "weight, --s the estimator's")
+    elif args.command in ("bound", "optimal", "response"):
+        uses = {"r": ("lqr", "lqg") if args.command == "response" else ("lqr",), "s": ("lqg",)}
+        for name, systems in uses.items():
+            value = getattr(args, name, None)
+            if value is not None and args.system not in systems:
+                parser.error(f"--{name} {value:g} is not used with --system {args.system}: it "
+                             f"applies to --system {' and '.join(systems)} only")
+    for name, default in (("r", R_DEFAULT), ("s", S_DEFAULT)):
+        if getattr(args, name, default) is None:
+            setattr(args, name, default)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command == "verify":
         return verify.run(parser.prog, args)
+    _weights(parser, args)
     from threadpoolctl import threadpool_limits
 
+    caught: list[warnings.WarningMessage] = []
     try:
-        with threadpool_limits(1):
+        with threadpool_limits(1), warnings.catch_warnings(record=True) as caught:
             result = {"bound": _bound, "eigs": _eigs, "optimal": _optimal,
                       "min-growth": _min_growth, "response": _response}[args.command](args)
+        overflow = _overflow(caught)
+        if overflow is not None:  # a result computed through an overflow is no result
+            raise FloatingPointError(overflow)
     # ValueError: combinations the parser cannot see, UnstableSystemError, LinAlgError;
     # RuntimeError: RiccatiAccuracyError (residual above the paper's threshold, section 6.1).
     except (ValueError, RuntimeError, ArithmeticError, MemoryError) as err:
+        overflow = _overflow(caught)
+        if overflow is not None and not isinstance(err, ArithmeticError):
+            # numpy's overflow warning is the cause ("array must not contain infs or NaNs")
+            err = FloatingPointError(f"{overflow}, then: {' '.join(str(err).split())}")
         parser.exit(2, f"{parser.prog}: error: {_error(err)}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog}: interrupted\n")
+    for w in caught:  # any other warning is shown as it would have been
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
     return emit(parser.prog, _lines(args, result))
+
+
+def _overflow(caught: Sequence[warnings.WarningMessage]) -> str | None:
+    """The first of numpy's floating-point warnings (overflow, invalid value, division by
+    zero) among ``caught``: out-of-range parameters (R = 1e-308, beta = 1e150) make
+    infinities that end in a solver's error or in a meaningless result."""
+    for w in caught:
+        if issubclass(w.category, RuntimeWarning) and any(
+                word in str(w.message) for word in ("overflow", "invalid value", "divide by zero")):
+            return str(w.message)
+    return None
 
 
 if __name__ == "__main__":

@@ -83,10 +83,23 @@ def check_finite(value: Any, key: str = "") -> None:
         check_finite(item, f"{key}.{name}" if key else str(name))
 
 
+def _whole_int(checker: Any, instance: Any) -> bool:
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+# JSON Schema counts 24.0 as an integer, but YAML reads it as a float, and a float N or grid
+# size would reach file names ("N24.0", which no rule makes) and array shapes in a job.
+_VALIDATOR = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _whole_int),
+)
+
+
 def check_schema(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
-    """The first schema violation (in key order), as one line naming its key."""
+    """The first schema violation (in key order), as one line naming its key.  An integer
+    is written as one (24, not 24.0)."""
     errors = sorted(
-        jsonschema.Draft202012Validator(schema).iter_errors(cfg),
+        _VALIDATOR(schema).iter_errors(cfg),
         key=lambda e: [str(p) for p in e.absolute_path],
     )
     if errors:
@@ -102,20 +115,27 @@ def check_published(path: str, root: Path) -> dict:
     if not Path(path).resolve().is_relative_to(root):
         raise ConfigError("published", f"{path!r} lies outside the checkout {root}")
     if not Path(path).is_file():
-        raise ConfigError("published", f"{path!r} does not exist")
+        problem = "is a folder, not a file" if Path(path).is_dir() else "does not exist"
+        raise ConfigError("published", f"{path!r} {problem}")
     return load_yaml(path)
 
 
 def check_case(case: Mapping[str, float]) -> None:
-    """A wave: alpha = beta = 0 is the mean flow, which no stage models (k^2 = 0, section 3)."""
+    """A wave: alpha = beta = 0 is the mean flow, which no stage models (k^2 = 0, section 3),
+    and so is a k^2 that underflows to 0 (alpha = 1e-300): the model's job would refuse it."""
     if case["alpha"] == 0 and case["beta"] == 0:
         raise ConfigError("case", "alpha = beta = 0 is no wave (k^2 = alpha^2 + beta^2 = 0): "
                           "give alpha or beta a non-zero value")
+    if case["alpha"] ** 2 + case["beta"] ** 2 == 0:
+        raise ConfigError("case", f"alpha = {case['alpha']!r}, beta = {case['beta']!r}: k^2 = "
+                          "alpha^2 + beta^2 underflows to 0, no wave in floating point")
 
 
 def whole_multiple(a: float, b: float) -> bool:
     """a is a whole number (>= 1) of b."""
     n = a / b
+    if not math.isfinite(n):  # a count beyond any float (1e308 / 0.5)
+        return False
     return round(n) >= 1 and abs(n - round(n)) <= 1e-9 * n
 
 
