@@ -74,10 +74,17 @@ def test_inaccurate_solution_is_an_error_naming_r_and_N(monkeypatch):
         lqr(paper_model(20), 64.0)
 
 
-@pytest.mark.parametrize("r", [0.0, -2.0, float("inf")])
+@pytest.mark.parametrize("r", [0.0, -2.0, float("inf"), np.float64(np.nan), True, "128"])
 def test_bad_weight(r):
     with pytest.raises(ValueError, match="control weight r"):
         lqr(paper_model(12), r)
+
+
+def test_a_weight_taken_from_a_numpy_array_is_a_weight():
+    """np.int64 is not an int, nor np.float32 a float: both were refused as 'got 128'."""
+    K = lqr(paper_model(12), 128.0).K
+    for r in (np.int64(128), np.float32(128.0)):
+        np.testing.assert_allclose(lqr(paper_model(12), r).K, K, rtol=1e-9, atol=0)
 
 
 @pytest.mark.slow

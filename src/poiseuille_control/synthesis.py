@@ -17,6 +17,7 @@ A solution that misses the paper's accuracy threshold (1e-9 for LQR, 1e-7 for LQ
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -145,7 +146,9 @@ def solve_care(
 
 
 def _positive_weight(name: str, value: float) -> None:
-    if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+    """numpy's scalars count (np.int64(128) from an array, np.float32); bools do not."""
+    if not (isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+            and np.isfinite(value) and value > 0):
         raise ValueError(f"{name} must be a positive number, got {value!r}")
 
 
