@@ -9,9 +9,12 @@ from functools import cache
 import numpy as np
 import pytest
 import scipy.linalg as sla
+from scipy.optimize import minimize_scalar
 
 from poiseuille_control import min_growth as mg
 from poiseuille_control.bounds import closed_loop_bound, flow_bound
+from poiseuille_control.energy import energy_factor
+from poiseuille_control.model import FlowParameters, build_model
 from poiseuille_control.synthesis import lqe, lqr
 
 from .conftest import paper_model
@@ -205,11 +208,69 @@ def test_bad_order_and_input_bound_are_refused():
 def test_the_unavoidable_rate_is_the_open_loop_rate(discretisation, alpha, beta, reynolds):
     """Measured identity (docs/min_growth.md): the largest initial rate over null(B~^H) is
     twice the numerical abscissa of the open loop with the walls at rest."""
-    from poiseuille_control.model import FlowParameters, build_model
-
     model = build_model(FlowParameters(alpha, beta, reynolds, 16), "both", shear_stress=True,
                         discretisation=discretisation)
     ec = mg.EnergyCoordinates.of(model)
     inner = model.layout.interior
     assert mg.unavoidable_rate(ec.A, ec.B) == pytest.approx(
         2 * mg.numerical_abscissa(ec.A[inner, inner]), rel=1e-10)
+
+
+def dense_theta(M: np.ndarray, S: np.ndarray) -> float:
+    """max_t sigma_max^2(R e^{M t} R^-1), R from numpy's QR of the energy factor S: a dense
+    scan to 40 slowest-decay times, refined at its best sample by a bounded scalar search."""
+    R = np.linalg.qr(S, mode="r")
+    M_energy = R @ M @ np.linalg.inv(R)
+    horizon = 40.0 / -np.linalg.eigvals(M_energy).real.max()
+    times = np.unique(np.concatenate([np.linspace(0.0, horizon, 600),
+                                      np.geomspace(1e-3, horizon, 200)]))
+
+    def epsilon(t: float) -> float:
+        return float(np.linalg.norm(sla.expm(M_energy * t), 2) ** 2)
+
+    values = [epsilon(t) for t in times]
+    i = int(np.argmax(values))
+    res = minimize_scalar(lambda t: -epsilon(t), method="bounded", options={"xatol": 1e-10},
+                          bounds=(times[max(i - 1, 0)], times[min(i + 1, len(times) - 1)]))
+    return max(values[i], -float(res.fun))
+
+
+def test_off_paper_designs_report_the_theta_of_their_loops():
+    """At (alpha, beta, R) = (1, 0, 1000) the gain and the estimator of one refinement round
+    are recomputed from their definitions: theta of A - B K and of A - L C (the dual problem)
+    in the paper's states, by dense expm sampling in energy coordinates of numpy's own QR."""
+    model = build_model(FlowParameters(1.0, 0.0, 1000.0, 12), "both", shear_stress=True)
+    S = energy_factor(model, "paper")
+    regulator, estimator = lqr(model, 128.0), lqe(model, 2.0**-6, "tuned-outer")
+    feedback = mg.min_growth_feedback(model, regulator.K_complex, order=6, starts=("lq",),
+                                      max_rounds=1)
+    error = mg.min_growth_estimator(model, estimator.L_complex, order=6, starts=("lq",),
+                                    max_rounds=1)
+    for design, loop, loop_lq in [
+        (feedback, model.closed_loop(feedback.gain, basis="paper"),
+         model.closed_loop(regulator.K_complex, basis="paper")),
+        (error, model.estimator_error(error.gain, basis="paper"),
+         model.estimator_error(estimator.L_complex, basis="paper")),
+    ]:
+        assert np.linalg.eigvals(loop).real.max() < 0
+        assert design.theta == pytest.approx(dense_theta(loop, S), rel=1e-7)
+        assert design.theta_lq == pytest.approx(dense_theta(loop_lq, S), rel=1e-7)
+        assert 1.0 <= design.theta <= design.theta_lq
+
+
+def test_the_unavoidable_rate_does_not_depend_on_the_energy_coordinates():
+    """Any x' = W x~ with W unitary is again energy-orthonormal, and so are the coordinates
+    of the QR of the paper-basis energy factor: the rate over null(B^H) (and over null(C),
+    the estimator's) is the same in all of them."""
+    model, _, ec = flow_case()
+    rho = mg.unavoidable_rate(ec.A, ec.B)
+    rho_dual = mg.unavoidable_rate(ec.A.conj().T, ec.C.conj().T)
+    rng = np.random.default_rng(0)
+    n = len(ec.A)
+    W, _ = np.linalg.qr(rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n)))
+    assert mg.unavoidable_rate(W @ ec.A @ W.conj().T, W @ ec.B) == pytest.approx(rho, rel=1e-10)
+    R = np.linalg.qr(energy_factor(model, "paper"), mode="r")
+    R_inv = np.linalg.inv(R)
+    A, B, C = R @ model.A @ R_inv, R @ model.B, model.C @ R_inv
+    assert mg.unavoidable_rate(A, B) == pytest.approx(rho, rel=1e-10)
+    assert mg.unavoidable_rate(A.conj().T, C.conj().T) == pytest.approx(rho_dual, rel=1e-10)

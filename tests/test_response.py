@@ -9,6 +9,7 @@ from functools import cache
 import control
 import numpy as np
 import pytest
+import scipy.linalg as sla
 from numpy.polynomial.legendre import leggauss
 
 from poiseuille_control import response as rs
@@ -67,6 +68,68 @@ def test_open_loop_and_every_loop_match_python_control():
     L = lqe(m, 2**-6, process_noise_kind="tuned-outer").L_complex
     for system in ("ol", "lqr", "lqg"):
         assert_matches_python_control(rs.loop_system(m, system, K, L))
+
+
+def independent_loop(m, system: str, K=None, L=None):
+    """(A, B, C) of a loop built without ``energy_basis`` or ``separated_loop_matrix``: the
+    internal basis, the forcing through G = (S_i^T S_i)^-1/2 (S_i G is an isometry: unit
+    energy-norm forcing of the fluid), the output the energy factor S (E = |S x|^2), and the
+    LQG loop in the states [x; x_hat] of eq. 17 with x forced and x_hat not."""
+    S = energy_factor(m, "internal")
+    interior = m.layout.interior
+    G = sla.sqrtm(np.linalg.inv(S[:, interior].T @ S[:, interior])).real
+    if system == "ol":
+        return m.A_velocity_internal, G, S[:, interior]
+    forcing = np.zeros((m.layout.size, G.shape[1]), dtype=complex)
+    forcing[interior] = G
+    if system == "lqr":
+        return m.closed_loop(K), forcing, S
+    return (m.estimator_loop(L, K), np.vstack([forcing, 0 * forcing]),
+            np.hstack([S, 0 * S]))
+
+
+def test_loops_match_an_independent_construction_off_the_papers_point():
+    """The energy coordinates, the forcing map and the [x; e] form of the LQG loop against
+    the loops built from their definitions and normed by python-control."""
+    m = model(0.5, 2.5, 8000.0, 16)
+    K = lqr(m, 128.0).K_complex
+    L = lqe(m, 2**-6, process_noise_kind="tuned-outer").L_complex
+    for system in ("ol", "lqr", "lqg"):
+        result = rs.norms(rs.loop_system(m, system, K, L))
+        hinf, h2 = reference_norms(rs.EnergySystem(*independent_loop(m, system, K, L)))
+        assert result.hinf == pytest.approx(hinf, rel=1e-9)
+        assert result.h2 == pytest.approx(h2, rel=1e-9)
+
+
+def test_norms_do_not_depend_on_the_state_coordinates():
+    """T(s) = C (sI - A)^-1 B is unchanged by z -> W z (A -> W A W^-1, B -> W B, C -> C W^-1)
+    for any invertible W; the transformed open loop leaves the resolvent shortcut (B = C = I)."""
+    m = model(1.0, 1.0, 2000.0, 12)
+    K = lqr(m, 128.0).K_complex
+    L = lqe(m, 2**-6, process_noise_kind="tuned-outer").L_complex
+    rng = np.random.default_rng(3)
+    for system in ("ol", "lqg"):
+        s = rs.loop_system(m, system, K, L)
+        n = s.A.shape[0]
+        W = np.eye(n) + 0.3 * (rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n))) / n**0.5
+        W_inv = np.linalg.inv(W)
+        before, after = rs.norms(s), rs.norms(rs.EnergySystem(W @ s.A @ W_inv, W @ s.B,
+                                                              s.C @ W_inv))
+        assert after.hinf == pytest.approx(before.hinf, rel=1e-10)
+        assert after.omega_peak == pytest.approx(before.omega_peak, rel=1e-9, abs=1e-12)
+        assert after.h2 == pytest.approx(before.h2, rel=1e-10)
+
+
+@pytest.mark.parametrize("a0, w0, b, c", [(0.3, 0.0, 2.0, 1.5), (0.01, 2.5, 1j, 3.0),
+                                          (5.0, -1.0, 0.1, 1.0)])
+def test_a_first_order_lag_has_the_closed_form_norms(a0, w0, b, c):
+    """dz/dt = (-a0 + i w0) z + b f, e = c z: |T(i omega)| = |b c| / |i (omega - w0) + a0|,
+    so H-infinity = |b c| / a0 at omega = w0 and H2 = |b c| / sqrt(2 a0)."""
+    result = rs.norms(rs.EnergySystem(np.array([[-a0 + 1j * w0]]), np.array([[b]], complex),
+                                      np.array([[c]], complex)))
+    assert result.hinf == pytest.approx(abs(b * c) / a0, rel=1e-12)
+    assert result.omega_peak == pytest.approx(w0, abs=1e-9)
+    assert result.h2 == pytest.approx(abs(b * c) / math.sqrt(2 * a0), rel=1e-12)
 
 
 def test_the_peak_is_the_supremum_of_the_curve():
