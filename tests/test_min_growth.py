@@ -134,6 +134,18 @@ def test_no_gain_beats_the_unavoidable_rate(seed):
         assert 2 * mg.numerical_abscissa(A - B @ K) >= floor - 1e-9 * abs(floor)
 
 
+def test_a_fully_actuated_system_has_no_unavoidable_rate():
+    """With B^H of full column rank no state escapes the input: the rate over the empty
+    null(B^H) is -inf (a gain makes 2 omega(A - B K) as negative as wished), and a
+    design on such a system still runs."""
+    A = np.array([[-1.0, 5.0], [0.0, -1.0]], dtype=complex)
+    assert mg.unavoidable_rate(A, np.eye(2)) == -math.inf
+    assert mg.unavoidable_rate(A, np.array([[0.0], [1.0]])) == pytest.approx(-2.0)
+    design = mg._growth_design(A, np.eye(2, dtype=complex), np.eye(2, dtype=complex), 2, None,
+                               math.inf, lambda K: K, ("lq",), max_rounds=2)
+    assert design.unavoidable_rate == -math.inf and 1.0 <= design.theta <= design.theta_lq
+
+
 @cache
 def flow_case(N: int = 16):
     model = paper_model(N, "both")

@@ -427,9 +427,12 @@ def unavoidable_rate(A: NDArray, B: NDArray) -> float:
     dE/dt = 2 Re x^H (A - B K) x = x^H (A + A^H) x - 2 Re (B^H x)^H K x, so on null(B^H) the
     input drops out for every K: the rate is 2 lambda_max(N^H H N), H the Hermitian part of
     A and N an orthonormal basis of null(B^H).  Hence 2 omega(A - B K) >= this for all K
-    (omega the numerical abscissa).
+    (omega the numerical abscissa).  If B^H has full column rank every state is actuated and
+    the rate is -inf: no floor (a gain makes omega(A - B K) as negative as wished).
     """
     null = sla.null_space(np.asarray(B).conj().T)
+    if null.shape[1] == 0:
+        return -math.inf
     H = _hermitian(np.asarray(A))
     return float(2.0 * np.linalg.eigvalsh(null.conj().T @ H @ null)[-1])
 
