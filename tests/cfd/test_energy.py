@@ -1,9 +1,12 @@
 """Test 3: mesh energy (paper eq. 9) vs analytic single-mode energy; Fourier profiles; shear."""
 
 import numpy as np
+import pytest
+import scipy.linalg
 from numpy.polynomial import Polynomial as P
 
 from poiseuille_control.cfd import (
+    ChannelSolver,
     fields_from_profiles,
     fourier_profiles,
     kinetic_energy,
@@ -12,6 +15,9 @@ from poiseuille_control.cfd import (
     sample_profiles,
     wall_shear,
 )
+from poiseuille_control.cfd.coupling import initial_fields
+from poiseuille_control.energy import energy_factor
+from poiseuille_control.model import FlowParameters, build_model
 
 BETA = 2.044
 ONE_M_Y2 = P([1.0, 0.0, -1.0])
@@ -87,3 +93,35 @@ def test_wall_shear_third_order_on_a_sampled_field():
         errs.append(max(abs(s[k] - exact[k]) for k in exact))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all((orders > 2.7) & (orders < 3.6)), (errs, orders)
+
+
+@pytest.mark.parametrize("beta,R", [(1.0, 1000.0), (3.0, 2500.0)])
+def test_instantaneous_growth_meets_the_reynolds_orr_bound(beta, R):
+    """dE/dt <= 2 lambda_max E, lambda_max the largest eigenvalue of the energy-symmetric part
+    of the linearised operator (from the spectral model, an independent discretisation): the
+    mesh field of its eigenvector grows at that rate (to the mesh error, second order), and
+    other fields slower.  Checks the lift-up term and the diffusion against the energy norm."""
+    m = build_model(FlowParameters(0.0, beta, R, 30))
+    interior = m.layout.interior
+    S = energy_factor(m, "internal")
+    M = (S.T @ S)[interior, interior]
+    A = m.A_internal[interior, interior]
+    lam, vec = scipy.linalg.eigh(0.5 * (A.conj().T @ M + M @ A), M)
+    rng = np.random.default_rng(4)
+
+    def growth_rate(x_internal, g, dt=1e-3):
+        x = np.zeros(m.layout.size, dtype=complex)
+        x[interior] = x_internal
+        f, _ = initial_fields(m, m.to_paper @ x, g, 1e-8)
+        solver = ChannelSolver(g, R, dt)
+        e0 = kinetic_energy(f, g)
+        f = solver.step(solver.step(f, (0j, 0j)), (0j, 0j))
+        return np.log(kinetic_energy(f, g) / e0) / (2 * 2 * dt)
+
+    errs = [abs(growth_rate(vec[:, -1], make_grid(n, n // 2, beta, 1.5)) / lam[-1] - 1)
+            for n in (24, 48)]
+    assert errs[1] < 5e-3 and errs[1] < errs[0] / 3, errs
+    g = make_grid(24, 12, beta, 1.5)
+    for _ in range(5):
+        x = vec[:, -12:] @ (rng.normal(size=12) + 1j * rng.normal(size=12))
+        assert growth_rate(x, g) < lam[-1]

@@ -124,3 +124,50 @@ def test_convection_second_order_on_stretched_grid():
     errs = np.array(errs)
     orders = np.log2(errs[:-1] / errs[1:])
     assert np.all((orders > 1.7) & (orders < 2.3)), (errs, orders)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(beta=float("nan")), "beta must be finite"),
+    (dict(beta=float("inf")), "beta must be finite"),
+    (dict(beta=2.0, stretching=float("nan")), "stretching must be finite"),
+    # tanh(25 xi) / tanh(25) rounds the wall cells to zero width: the solver's eigh then
+    # failed on NaN matrices, far from the cause
+    (dict(beta=2.0, stretching=25.0), "collapses the wall cells"),
+    (dict(beta=2.0, nz=3), "nz=3"),
+])
+def test_grid_refuses_degenerate_parameters(kwargs, match):
+    args = dict(ny=32, nz=8) | kwargs
+    with pytest.raises(ValueError, match=match):
+        make_grid(args.pop("ny"), args.pop("nz"), **args)
+
+
+def _poisson_exact(y, z, b):
+    """Neumann-compatible phi (dphi/dy = 0 at y = +-1) with mean, beta and 2 beta parts."""
+    phi = np.cos(np.pi * y) * np.cos(b * z) + (y**2 - 1) ** 2 * np.sin(2 * b * z) \
+        + np.cos(2 * np.pi * y)
+    lap = (-(np.pi**2 + b**2) * np.cos(np.pi * y) * np.cos(b * z)
+           + (12 * y**2 - 4 - 4 * b**2 * (y**2 - 1) ** 2) * np.sin(2 * b * z)
+           - 4 * np.pi**2 * np.cos(2 * np.pi * y))
+    return phi, lap
+
+
+def _zero_mean(q, g):
+    """``q`` less its dy-weighted mean: the Neumann problem's compatible part / gauge."""
+    return q - (g.dy @ q.sum(axis=1)) / (2 * g.nz)
+
+
+@pytest.mark.parametrize("beta,stretching,nz0", [(1.0, 0.0, 9), (3.0, 2.0, 8), (0.5, 1.5, 10),
+                                                 (4.0, 2.5, 7)])
+def test_poisson_manufactured_solution_second_order(beta, stretching, nz0):
+    """The solution, not only the residual, converges at second order to the continuous one,
+    on stretched meshes and for odd, even and power-of-two nz."""
+    errs = []
+    for level in (1, 2, 4):
+        g = make_grid(16 * level, nz0 * level, beta, stretching)
+        yc, zc = np.meshgrid(g.y_centres, g.z_centres, indexing="ij")
+        phi, lap = _poisson_exact(yc, zc, beta)
+        got = PoissonSolver(g).solve(_zero_mean(lap, g))
+        errs.append(np.abs(got - _zero_mean(phi, g)).max() / np.abs(phi).max())
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 1.8) & (orders < 2.3)), (errs, orders)
+    assert errs[-1] < 2e-2

@@ -44,16 +44,25 @@ class Grid:
     z_faces: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        # ny >= 4: the wall shear is the cubic through four cell centres; nz >= 4 keeps the
+        # beta mode off the Nyquist wavenumber.
         if self.ny < 4 or self.nz < 4:
-            raise ValueError("need ny >= 4 and nz >= 4 (nz >= 3 resolves the beta mode)")
-        if self.beta <= 0 or self.stretching < 0:
-            raise ValueError("beta must be positive and stretching non-negative")
+            raise ValueError(f"need ny >= 4 and nz >= 4, got ny={self.ny}, nz={self.nz}")
+        # "not (x > 0)" also refuses NaN, which every plain comparison lets through.
+        if not (np.isfinite(self.beta) and self.beta > 0):
+            raise ValueError(f"beta must be finite and positive, got {self.beta}")
+        if not (np.isfinite(self.stretching) and self.stretching >= 0):
+            raise ValueError(f"stretching must be finite and >= 0, got {self.stretching}")
         xi = np.linspace(-1.0, 1.0, self.ny + 1)
         if self.stretching == 0.0:
             yf = xi
         else:
             yf = np.tanh(self.stretching * xi) / np.tanh(self.stretching)
         yf[0], yf[-1] = -1.0, 1.0
+        if not np.all(np.diff(yf) > 0):
+            # tanh saturates: from s ~ 20 the wall cells are zero wide in floating point
+            raise ValueError(f"stretching {self.stretching} collapses the wall cells of a "
+                             f"{self.ny}-cell mesh to zero width")
         yc = 0.5 * (yf[1:] + yf[:-1])
         dz = self.lz / self.nz
         arrays = {
