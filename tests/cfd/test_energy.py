@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.fft
 import scipy.linalg
 from numpy.polynomial import Polynomial as P
 
@@ -16,6 +17,8 @@ from poiseuille_control.cfd import (
     wall_shear,
 )
 from poiseuille_control.cfd.coupling import initial_fields
+from poiseuille_control.cfd.fields import Fields
+from poiseuille_control.cfd.operators import laplacian_centres, laplacian_faces
 from poiseuille_control.energy import energy_factor
 from poiseuille_control.model import FlowParameters, build_model
 
@@ -125,3 +128,55 @@ def test_instantaneous_growth_meets_the_reynolds_orr_bound(beta, R):
     for _ in range(5):
         x = vec[:, -12:] @ (rng.normal(size=12) + 1j * rng.normal(size=12))
         assert growth_rate(x, g) < lam[-1]
+
+
+def _budget_terms(f, g, R, p):
+    """(production, viscous term, pressure work at the walls) of eq. (9)'s budget, per volume.
+
+    The viscous term is (1/R) <q, L q>, which is minus the dissipation also with moving walls
+    (the wall term v dv/dy vanishes as dv/dy = -dw/dz = 0 there); the convective wall flux
+    v^3/2 of a single mode has zero z-mean, so the walls only do the pressure work -p v.
+    """
+    vc = 0.5 * (f.v[1:] + f.v[:-1])
+    production = g.dy @ (f.u * 2 * g.y_centres[:, None] * vc).sum(axis=1)
+    viscous = (g.dy @ (f.u * laplacian_centres(f.u, g)).sum(axis=1)
+               + g.dy @ (f.w * laplacian_centres(f.w, g)).sum(axis=1)
+               + g.hc @ (f.v[1:-1] * laplacian_faces(f.v, g)).sum(axis=1)) / R
+    yc = g.y_centres
+    p_lower = p[0] + (p[1] - p[0]) * (-1 - yc[0]) / (yc[1] - yc[0])
+    p_upper = p[-1] + (p[-2] - p[-1]) * (1 - yc[-1]) / (yc[-2] - yc[-1])
+    work = -((p_upper * f.v[-1]).sum() - (p_lower * f.v[0]).sum())
+    return np.array([production * g.dz, viscous * g.dz, work * g.dz]) / g.volume
+
+
+def test_energy_budget_closes_with_wall_transpiration():
+    """dE/dt = production - dissipation + wall pressure work, step by step, at second order
+    in (mesh, dt) together; the wall work is a large part of the budget here."""
+    beta, R, amp = 3.0, 2500.0, 1e-3
+
+    def wall(t):
+        return amp * np.sin(2 * t) * (1 + 1j), amp * 0.5 * (1 - np.cos(3 * t))
+
+    worst, work_share = [], 0.0
+    for level in (1, 2, 4):
+        g, dt = make_grid(16 * level, 8 * level, beta, 2.0), 0.1 / level
+        f = fields_from_profiles(g, lambda y: 0 * y, lambda y: amp * (1 - y**2) ** 2 + 0j,
+                                 lambda y: 1j * amp * (-4 * y * (1 - y**2)) / beta)
+        solver = ChannelSolver(g, R, dt)
+        residuals = []
+        for n in range(round(3.0 / dt)):
+            new = solver.step(f, wall((n + 1) * dt))
+            p = scipy.fft.irfft(solver.get_state()["p_hat"], n=g.nz, axis=1)  # t^{n+1/2}
+            mid = Fields(0.5 * (f.u + new.u), 0.5 * (f.v + new.v), 0.5 * (f.w + new.w))
+            old_terms, new_terms = _budget_terms(f, g, R, p), _budget_terms(new, g, R, p)
+            terms = np.concatenate([0.5 * (old_terms + new_terms)[:2],
+                                    _budget_terms(mid, g, R, p)[2:]])
+            rate = (kinetic_energy(new, g) - kinetic_energy(f, g)) / dt
+            if (n + 1) * dt > 0.5:  # past the start-up of the pressure history
+                residuals.append(abs(rate - terms.sum()) / np.abs(terms).sum())
+                work_share = max(work_share, abs(terms[2]) / np.abs(terms).sum())
+            f = new
+        worst.append(max(residuals))
+    orders = np.log2(np.array(worst[:-1]) / np.array(worst[1:]))
+    assert np.all(orders > 1.7), (worst, orders)
+    assert worst[-1] < 1e-2 and work_share > 0.3, (worst, work_share)
