@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.fft
 
-from poiseuille_control.cfd import make_grid
+from poiseuille_control.cfd import ChannelSolver, divergence, make_grid
 from poiseuille_control.cfd.convection import explicit_terms
 from poiseuille_control.cfd.fields import Fields
 from poiseuille_control.cfd.operators import (
@@ -132,13 +132,27 @@ def test_convection_second_order_on_stretched_grid():
     (dict(beta=2.0, stretching=float("nan")), "stretching must be finite"),
     # tanh(25 xi) / tanh(25) rounds the wall cells to zero width: the solver's eigh then
     # failed on NaN matrices, far from the cause
-    (dict(beta=2.0, stretching=25.0), "collapses the wall cells"),
+    (dict(beta=2.0, stretching=25.0), r"0\.0e\+00 wide"),
+    # 1e-9 wide wall cells: the projection left a divergence of 0.9 dv/dy (run silently)
+    (dict(ny=192, beta=2.0, stretching=10.0), "192-cell mesh 9.5e-10 wide"),
     (dict(beta=2.0, nz=3), "nz=3"),
 ])
 def test_grid_refuses_degenerate_parameters(kwargs, match):
     args = dict(ny=32, nz=8) | kwargs
     with pytest.raises(ValueError, match=match):
         make_grid(args.pop("ny"), args.pop("nz"), **args)
+
+
+def test_strongest_accepted_stretching_keeps_round_off_divergence():
+    """Just above the smallest accepted wall cell the projection still reaches round-off."""
+    g = make_grid(192, 8, BETA, stretching=6.0)
+    assert g.dy.min() < 1e-5
+    f = random_solenoidal(g, np.random.default_rng(1), 0.01)
+    solver = ChannelSolver(g, 5000.0, 0.5)
+    for _ in range(10):
+        f = solver.step(f, (1e-3j, 1e-3))
+    dvdy = np.abs(np.diff(f.v, axis=0) / g.dy[:, None]).max()
+    assert np.abs(divergence(f, g)).max() < 1e-11 * dvdy
 
 
 def _poisson_exact(y, z, b):

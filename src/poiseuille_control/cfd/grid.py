@@ -20,6 +20,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+# The pressure Poisson operator's condition number is ~ 4 / dy_min^2, and the projection's two
+# passes (PoissonSolver.project_hat) reach round-off divergence only while eps * cond is well
+# below 1: at dy_min = 1e-6 it is 1e-3 (divergence ~1e-12 relative after the steps); the tanh
+# map goes below that from s = 6.3 on a 192-cell mesh (7.5 on 32 cells), and at s = 10 the
+# divergence was 0.9 of dv/dy after 20 steps.  (From s ~ 20 the wall cells are zero wide.)
+MIN_CELL_WIDTH = 1e-6
+
 
 @dataclass(frozen=True)
 class Grid:
@@ -48,7 +55,7 @@ class Grid:
         # beta mode off the Nyquist wavenumber.
         if self.ny < 4 or self.nz < 4:
             raise ValueError(f"need ny >= 4 and nz >= 4, got ny={self.ny}, nz={self.nz}")
-        # "not (x > 0)" also refuses NaN, which every plain comparison lets through.
+        # isfinite first: NaN passes every plain comparison ("beta <= 0" is False for NaN).
         if not (np.isfinite(self.beta) and self.beta > 0):
             raise ValueError(f"beta must be finite and positive, got {self.beta}")
         if not (np.isfinite(self.stretching) and self.stretching >= 0):
@@ -59,10 +66,12 @@ class Grid:
         else:
             yf = np.tanh(self.stretching * xi) / np.tanh(self.stretching)
         yf[0], yf[-1] = -1.0, 1.0
-        if not np.all(np.diff(yf) > 0):
-            # tanh saturates: from s ~ 20 the wall cells are zero wide in floating point
-            raise ValueError(f"stretching {self.stretching} collapses the wall cells of a "
-                             f"{self.ny}-cell mesh to zero width")
+        dy_min = float(np.diff(yf).min())
+        if not dy_min >= MIN_CELL_WIDTH:
+            raise ValueError(
+                f"stretching {self.stretching} makes the wall cells of a {self.ny}-cell mesh "
+                f"{dy_min:.1e} wide, below {MIN_CELL_WIDTH:g}: the pressure projection cannot "
+                f"keep such a mesh divergence-free")
         yc = 0.5 * (yf[1:] + yf[:-1])
         dz = self.lz / self.nz
         arrays = {
@@ -106,6 +115,7 @@ def make_grid(ny: int, nz: int, beta: float, stretching: float = 0.0) -> Grid:
         nz: cells in z over one period ``2 pi / beta``.
         beta: spanwise wavenumber of the fundamental (paper: 2.044).
         stretching: ``s`` in ``y_face = tanh(s xi) / tanh(s)``, ``xi`` uniform in [-1, 1];
-            0 gives a uniform mesh, ``s ~ 1.5-2`` clusters faces towards the walls.
+            0 gives a uniform mesh, ``s ~ 1.5-2`` clusters faces towards the walls; a ``s``
+            that makes the wall cells narrower than ``MIN_CELL_WIDTH`` is refused.
     """
     return Grid(ny=ny, nz=nz, beta=float(beta), stretching=float(stretching))
