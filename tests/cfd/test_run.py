@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from poiseuille_control.cfd import (
+    ChannelSolver,
     Fields,
     fields_from_profiles,
     make_grid,
@@ -252,3 +253,22 @@ def test_exponential_growth_below_the_ceiling_is_unstable_with_its_onset(tmp_pat
     stable = run_simulation(_vortex(g, 1e-6), g, R, 0.1, 120.0, str(tmp_path / "still.h5"),
                             sample_every=5, checkpoint_every=None)
     assert stable.status == "completed" and np.isnan(stable.onset)
+
+
+@pytest.mark.parametrize("dt,t_end,match", [
+    (0.1, 0.04, "t_end must be finite and round to at least one time step"),  # ran no step
+    (0.1, float("nan"), "got nan"),
+    (-0.1, 1.0, "dt must be finite and positive, got -0.1"),  # ran no step either
+    (float("nan"), 1.0, "dt must be finite and positive, got nan"),
+])
+def test_a_run_of_no_step_is_refused(tmp_path, dt, t_end, match):
+    g = make_grid(12, 8, BETA, 1.0)
+    path = str(tmp_path / "run.h5")
+    with pytest.raises(ValueError, match=match):
+        run_simulation(_vortex(g), g, R, dt, t_end, path, checkpoint_every=None)
+    assert not os.path.exists(path)
+
+
+def test_solver_refuses_a_bad_reynolds_number():
+    with pytest.raises(ValueError, match="reynolds must be finite and positive, got 0"):
+        ChannelSolver(make_grid(12, 8, BETA), 0.0, 0.1)

@@ -179,13 +179,16 @@ def run_simulation(
     log = logger if logger is not None else logging.getLogger(__name__)
     if sample_every < 1:
         raise ValueError("sample_every must be >= 1")
-    n_steps = round(t_end / dt)
-    if n_steps < 1 or abs(n_steps * dt - t_end) > 1e-9 * max(1.0, abs(t_end)):
+    solver = ChannelSolver(grid, reynolds, dt)  # refuses a bad dt or Reynolds number
+    n_steps = round(t_end / dt) if math.isfinite(t_end) else 0
+    if n_steps < 1:  # it would run no step and be recorded as completed at t = 0
+        raise ValueError(f"t_end must be finite and round to at least one time step "
+                         f"dt={dt:g}, got {t_end}")
+    if abs(n_steps * dt - t_end) > 1e-9 * max(1.0, abs(t_end)):
         log.warning("t_end=%g is not a multiple of dt=%g; running %d steps", t_end, dt, n_steps)
     params = _params(grid, reynolds, dt)
     checkpoint_path = output_path + ".checkpoint.h5"
     record = getattr(controller, "record", None) if controller is not None else None
-    solver = ChannelSolver(grid, reynolds, dt)
     history: dict[str, list] = {key: [] for key in _BASE_KEYS}
 
     def sample(step: int, fields: Fields, wall: tuple[complex, complex], energy: float) -> None:

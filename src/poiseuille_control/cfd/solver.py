@@ -55,6 +55,10 @@ class ChannelSolver:
     """
 
     def __init__(self, grid: Grid, reynolds: float, dt: float) -> None:
+        for name, value in (("reynolds", reynolds), ("dt", dt)):
+            # isfinite first: NaN passes every plain comparison
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be finite and positive, got {value}")
         self.grid = grid
         self.reynolds = float(reynolds)
         self.dt = float(dt)
