@@ -1,9 +1,13 @@
 """Test 3: mesh energy (paper eq. 9) vs analytic single-mode energy; Fourier profiles; shear."""
 
 import numpy as np
+import pytest
+import scipy.fft
+import scipy.linalg
 from numpy.polynomial import Polynomial as P
 
 from poiseuille_control.cfd import (
+    ChannelSolver,
     fields_from_profiles,
     fourier_profiles,
     kinetic_energy,
@@ -12,6 +16,11 @@ from poiseuille_control.cfd import (
     sample_profiles,
     wall_shear,
 )
+from poiseuille_control.cfd.coupling import initial_fields
+from poiseuille_control.cfd.fields import Fields
+from poiseuille_control.cfd.operators import laplacian_centres, laplacian_faces
+from poiseuille_control.energy import energy_factor
+from poiseuille_control.model import FlowParameters, build_model
 
 BETA = 2.044
 ONE_M_Y2 = P([1.0, 0.0, -1.0])
@@ -87,3 +96,87 @@ def test_wall_shear_third_order_on_a_sampled_field():
         errs.append(max(abs(s[k] - exact[k]) for k in exact))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all((orders > 2.7) & (orders < 3.6)), (errs, orders)
+
+
+@pytest.mark.parametrize("beta,R", [(1.0, 1000.0), (3.0, 2500.0)])
+def test_instantaneous_growth_meets_the_reynolds_orr_bound(beta, R):
+    """dE/dt <= 2 lambda_max E, lambda_max the largest eigenvalue of the energy-symmetric part
+    of the linearised operator (from the spectral model, an independent discretisation): the
+    mesh field of its eigenvector grows at that rate (to the mesh error, second order), and
+    other fields slower.  Checks the lift-up term and the diffusion against the energy norm."""
+    m = build_model(FlowParameters(0.0, beta, R, 30))
+    interior = m.layout.interior
+    S = energy_factor(m, "internal")
+    M = (S.T @ S)[interior, interior]
+    A = m.A_internal[interior, interior]
+    lam, vec = scipy.linalg.eigh(0.5 * (A.conj().T @ M + M @ A), M)
+    rng = np.random.default_rng(4)
+
+    def growth_rate(x_internal, g, dt=1e-3):
+        x = np.zeros(m.layout.size, dtype=complex)
+        x[interior] = x_internal
+        f, _ = initial_fields(m, m.to_paper @ x, g, 1e-8)
+        solver = ChannelSolver(g, R, dt)
+        e0 = kinetic_energy(f, g)
+        f = solver.step(solver.step(f, (0j, 0j)), (0j, 0j))
+        return np.log(kinetic_energy(f, g) / e0) / (2 * 2 * dt)
+
+    errs = [abs(growth_rate(vec[:, -1], make_grid(n, n // 2, beta, 1.5)) / lam[-1] - 1)
+            for n in (24, 48)]
+    assert errs[1] < 5e-3 and errs[1] < errs[0] / 3, errs
+    g = make_grid(24, 12, beta, 1.5)
+    for _ in range(5):
+        x = vec[:, -12:] @ (rng.normal(size=12) + 1j * rng.normal(size=12))
+        assert growth_rate(x, g) < lam[-1]
+
+
+def _budget_terms(f, g, R, p):
+    """(production, viscous term, pressure work at the walls) of eq. (9)'s budget, per volume.
+
+    The viscous term is (1/R) <q, L q>, which is minus the dissipation also with moving walls
+    (the wall term v dv/dy vanishes as dv/dy = -dw/dz = 0 there); the convective wall flux
+    v^3/2 of a single mode has zero z-mean, so the walls only do the pressure work -p v.
+    """
+    vc = 0.5 * (f.v[1:] + f.v[:-1])
+    production = g.dy @ (f.u * 2 * g.y_centres[:, None] * vc).sum(axis=1)
+    viscous = (g.dy @ (f.u * laplacian_centres(f.u, g)).sum(axis=1)
+               + g.dy @ (f.w * laplacian_centres(f.w, g)).sum(axis=1)
+               + g.hc @ (f.v[1:-1] * laplacian_faces(f.v, g)).sum(axis=1)) / R
+    yc = g.y_centres
+    p_lower = p[0] + (p[1] - p[0]) * (-1 - yc[0]) / (yc[1] - yc[0])
+    p_upper = p[-1] + (p[-2] - p[-1]) * (1 - yc[-1]) / (yc[-2] - yc[-1])
+    work = -((p_upper * f.v[-1]).sum() - (p_lower * f.v[0]).sum())
+    return np.array([production * g.dz, viscous * g.dz, work * g.dz]) / g.volume
+
+
+def test_energy_budget_closes_with_wall_transpiration():
+    """dE/dt = production - dissipation + wall pressure work, step by step, at second order
+    in (mesh, dt) together; the wall work is a large part of the budget here."""
+    beta, R, amp = 3.0, 2500.0, 1e-3
+
+    def wall(t):
+        return amp * np.sin(2 * t) * (1 + 1j), amp * 0.5 * (1 - np.cos(3 * t))
+
+    worst, work_share = [], 0.0
+    for level in (1, 2, 4):
+        g, dt = make_grid(16 * level, 8 * level, beta, 2.0), 0.1 / level
+        f = fields_from_profiles(g, lambda y: 0 * y, lambda y: amp * (1 - y**2) ** 2 + 0j,
+                                 lambda y: 1j * amp * (-4 * y * (1 - y**2)) / beta)
+        solver = ChannelSolver(g, R, dt)
+        residuals = []
+        for n in range(round(3.0 / dt)):
+            new = solver.step(f, wall((n + 1) * dt))
+            p = scipy.fft.irfft(solver.get_state()["p_hat"], n=g.nz, axis=1)  # t^{n+1/2}
+            mid = Fields(0.5 * (f.u + new.u), 0.5 * (f.v + new.v), 0.5 * (f.w + new.w))
+            old_terms, new_terms = _budget_terms(f, g, R, p), _budget_terms(new, g, R, p)
+            terms = np.concatenate([0.5 * (old_terms + new_terms)[:2],
+                                    _budget_terms(mid, g, R, p)[2:]])
+            rate = (kinetic_energy(new, g) - kinetic_energy(f, g)) / dt
+            if (n + 1) * dt > 0.5:  # past the start-up of the pressure history
+                residuals.append(abs(rate - terms.sum()) / np.abs(terms).sum())
+                work_share = max(work_share, abs(terms[2]) / np.abs(terms).sum())
+            f = new
+        worst.append(max(residuals))
+    orders = np.log2(np.array(worst[:-1]) / np.array(worst[1:]))
+    assert np.all(orders > 1.7), (worst, orders)
+    assert worst[-1] < 1e-2 and work_share > 0.3, (worst, work_share)
