@@ -106,6 +106,11 @@ BAD_CONFIGS = [  # (key, value, what the one line must say)
     ("cfd.convergence.grids.1.stretching", 40.0,
      "cfd.convergence.grids.1.stretching: 40.0 is greater than the maximum of 10"),
     ("cfd.grid.stretching", -1.0, "cfd.grid.stretching: -1.0 is less than the minimum of 0"),
+    # allowed by the schema, but the solver's projection cannot keep such a mesh solenoidal
+    ("cfd.grid", {"ny": 192, "nz": 96, "stretching": 8.0},
+     "cfd.grid.stretching: stretching 8 makes the wall cells of a 192-cell mesh"),
+    ("cfd.convergence.grids.1", {"ny": 32, "nz": 12, "stretching": 9.0},
+     "cfd.convergence.grids.1.stretching: stretching 9 makes the wall cells of a 32-cell"),
     ("cfd.dt", 500.0, "cfd.dt: 500 must be smaller than cfd.t_end = 300"),
     ("cfd.dt", 0.7, "cfd.t_end: 300 is not a whole number of time steps cfd.dt = 0.7"),
     ("linsim.dt", 600.0, "linsim.dt: 600 must be smaller than linsim.t_end = 600"),

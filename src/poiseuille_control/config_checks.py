@@ -21,6 +21,7 @@ from typing import Any
 import jsonschema
 import yaml
 
+from .cfd.mesh_limits import check_wall_cells
 from .runnames import SYSTEM_KEYS, run_name
 
 SCHEMA = "config/schema.yaml"
@@ -185,6 +186,12 @@ def check_times(cfg: Mapping[str, Any]) -> None:
             raise ConfigError(key, f"{window:g} = cfd.table_window is not a whole number of "
                                    f"its sample intervals {member_interval:g}")
     grid = cfd["grid"]
+    for key, g in [("cfd.grid", grid), *((f"cfd.convergence.grids.{i}", g)
+                                         for i, g in enumerate(cfd["convergence"]["grids"]))]:
+        try:
+            check_wall_cells(g["ny"], g["stretching"])
+        except ValueError as err:
+            raise ConfigError(f"{key}.stretching", str(err)) from None
     cells = [grid["ny"] * grid["nz"]]
     for i, g in enumerate(cfd["convergence"]["grids"]):
         if g["ny"] * g["nz"] in cells:

@@ -7,6 +7,7 @@ import scipy.fft
 from poiseuille_control.cfd import ChannelSolver, divergence, make_grid
 from poiseuille_control.cfd.convection import explicit_terms
 from poiseuille_control.cfd.fields import Fields
+from poiseuille_control.cfd.mesh_limits import wall_cell_width
 from poiseuille_control.cfd.operators import (
     YEigen,
     laplacian_centres,
@@ -141,6 +142,15 @@ def test_grid_refuses_degenerate_parameters(kwargs, match):
     args = dict(ny=32, nz=8) | kwargs
     with pytest.raises(ValueError, match=match):
         make_grid(args.pop("ny"), args.pop("nz"), **args)
+
+
+@pytest.mark.parametrize("ny", [8, 33, 192])
+@pytest.mark.parametrize("stretching", [0.0, 1.5, 4.0, 6.0])
+def test_the_config_checks_wall_cell_is_the_grids_narrowest(ny, stretching):
+    """mesh_limits (plain math, for the numpy-free config checks) sees the mesh the grid
+    builds, so a config passes the checks exactly when its grids can be built."""
+    assert wall_cell_width(ny, stretching) == pytest.approx(
+        make_grid(ny, 8, BETA, stretching).dy.min(), rel=1e-9)
 
 
 def test_strongest_accepted_stretching_keeps_round_off_divergence():

@@ -20,12 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# The pressure Poisson operator's condition number is ~ 4 / dy_min^2, and the projection's two
-# passes (PoissonSolver.project_hat) reach round-off divergence only while eps * cond is well
-# below 1: at dy_min = 1e-6 it is 1e-3 (divergence ~1e-12 relative after the steps); the tanh
-# map goes below that from s = 6.3 on a 192-cell mesh (7.5 on 32 cells), and at s = 10 the
-# divergence was 0.9 of dv/dy after 20 steps.  (From s ~ 20 the wall cells are zero wide.)
-MIN_CELL_WIDTH = 1e-6
+from .mesh_limits import check_wall_cells
 
 
 @dataclass(frozen=True)
@@ -60,18 +55,13 @@ class Grid:
             raise ValueError(f"beta must be finite and positive, got {self.beta}")
         if not (np.isfinite(self.stretching) and self.stretching >= 0):
             raise ValueError(f"stretching must be finite and >= 0, got {self.stretching}")
+        check_wall_cells(self.ny, self.stretching)
         xi = np.linspace(-1.0, 1.0, self.ny + 1)
         if self.stretching == 0.0:
             yf = xi
         else:
             yf = np.tanh(self.stretching * xi) / np.tanh(self.stretching)
         yf[0], yf[-1] = -1.0, 1.0
-        dy_min = float(np.diff(yf).min())
-        if not dy_min >= MIN_CELL_WIDTH:
-            raise ValueError(
-                f"stretching {self.stretching} makes the wall cells of a {self.ny}-cell mesh "
-                f"{dy_min:.1e} wide, below {MIN_CELL_WIDTH:g}: the pressure projection cannot "
-                f"keep such a mesh divergence-free")
         yc = 0.5 * (yf[1:] + yf[:-1])
         dz = self.lz / self.nz
         arrays = {
@@ -116,6 +106,6 @@ def make_grid(ny: int, nz: int, beta: float, stretching: float = 0.0) -> Grid:
         beta: spanwise wavenumber of the fundamental (paper: 2.044).
         stretching: ``s`` in ``y_face = tanh(s xi) / tanh(s)``, ``xi`` uniform in [-1, 1];
             0 gives a uniform mesh, ``s ~ 1.5-2`` clusters faces towards the walls; a ``s``
-            that makes the wall cells narrower than ``MIN_CELL_WIDTH`` is refused.
+            that makes the wall cells narrower than ``mesh_limits.MIN_CELL_WIDTH`` is refused.
     """
     return Grid(ny=ny, nz=nz, beta=float(beta), stretching=float(stretching))
