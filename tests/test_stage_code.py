@@ -38,6 +38,15 @@ TOY = {
 
         def stage_three():
             return LIMIT
+
+
+        TABLE = {}
+        for key in ("a", "b"):
+            TABLE[key] = len(key)
+
+
+        def stage_table():
+            return TABLE
         """,
     "a.py": "from .d import h\n\ndef f():\n    return h()\n",
     "b.py": "def g():\n    return 2\n",
@@ -52,7 +61,7 @@ TOY = {
         """,
     "sub/x.py": "def run():\n    return 5\n",
 }
-STAGES = ("stage_one", "stage_two", "stage_three", "sub.dynamic_stage")
+STAGES = ("stage_one", "stage_two", "stage_three", "stage_table", "sub.dynamic_stage")
 
 
 @pytest.fixture
@@ -105,6 +114,8 @@ def changed_by(package, root: Path, module: str, edit, stages=STAGES) -> set[str
     ("pipeline.py", lambda t: t.replace("LIMIT = 3", "LIMIT = 30"), {"stage_three"}),
     ("pipeline.py", lambda t: t.replace("return f()", "return 2 * f()"), {"stage_one"}),
     ("pipeline.py", lambda t: t + "\n\ndef stage_four():\n    return 6\n", set()),
+    # a registry filled by a loop at module level
+    ("pipeline.py", lambda t: t.replace('("a", "b")', '("a", "b", "c")'), {"stage_table"}),
     # a module found only by name at run time: the whole subpackage counts
     ("sub/x.py", lambda t: t.replace("5", "50"), {"sub.dynamic_stage"}),
     # every module runs the package's __init__ first

@@ -135,17 +135,20 @@ def _closure(module: str) -> frozenset[str]:
     return frozenset(seen)
 
 
-def _definitions(tree: ast.Module) -> dict[str, ast.stmt]:
-    """A module's top-level definitions and assignments: name -> statement."""
-    found: dict[str, ast.stmt] = {}
+def _definitions(tree: ast.Module) -> dict[str, list[ast.stmt]]:
+    """A module's top-level statements by the names they may define: a function's or a
+    class's own name; for any other statement (an assignment, a loop that fills a registry,
+    a ``try``) every name in it, which may over-include but never misses a binding."""
+    found: dict[str, list[ast.stmt]] = {}
     for statement in tree.body:
+        if isinstance(statement, ast.Import | ast.ImportFrom):
+            continue
         if isinstance(statement, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
-            found[statement.name] = statement
-        elif isinstance(statement, ast.Assign | ast.AnnAssign | ast.AugAssign):
-            targets = (statement.targets if isinstance(statement, ast.Assign)
-                       else [statement.target])
-            found |= {n.id: statement for t in targets for n in ast.walk(t)
-                      if isinstance(n, ast.Name)}
+            names = {statement.name}
+        else:
+            names = {n.id for n in ast.walk(statement) if isinstance(n, ast.Name)}
+        for name in names:
+            found.setdefault(name, []).append(statement)
     return found
 
 
@@ -158,7 +161,7 @@ def _segment(lines: list[str], statement: ast.stmt) -> str:
 
 
 @cache
-def _parsed(module: str) -> tuple[list[str], dict[str, ast.stmt], dict[str, str]]:
+def _parsed(module: str) -> tuple[list[str], dict[str, list[ast.stmt]], dict[str, str]]:
     """A stage module's lines, its definitions, and its module-level imports."""
     text = _source(module)
     lines = text.splitlines(keepends=True)
@@ -184,14 +187,15 @@ def stage_code(stage: str) -> str:
     todo = [function]
     while todo:
         name = todo.pop()
-        statement = definitions.get(name)
         if name in imports:
             modules.add(imports[name])
-        elif statement is not None and statement.lineno not in parts:
-            segment = _segment(lines, statement)
-            parts[statement.lineno] = segment
-            todo.extend(n.id for n in ast.walk(statement) if isinstance(n, ast.Name))
-            modules |= _direct(module, segment) - {module}  # its lazy imports
+            continue
+        for statement in definitions.get(name, []):
+            if statement.lineno not in parts:
+                segment = _segment(lines, statement)
+                parts[statement.lineno] = segment
+                todo.extend(n.id for n in ast.walk(statement) if isinstance(n, ast.Name))
+                modules |= _direct(module, segment) - {module}  # its lazy imports
     closure = set().union(*(_closure(m) for m in modules))
     digest = hashlib.sha256()
     for _, segment in sorted(parts.items()):
