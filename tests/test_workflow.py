@@ -35,6 +35,13 @@ def git(work: Path, *args: str) -> str:
     ).stdout
 
 
+def written_files(work: Path) -> str:
+    """What a run changed or left in the copy that git does not ignore (the rerun tests'
+    own config/changed.yaml aside), as git status lists it: '' for a clean run."""
+    return git(work, "status", "--porcelain", "--untracked-files=all", "--", ".",
+               ":!config/changed.yaml")
+
+
 def copy_workflow(root: Path) -> Path:
     """A clone-like copy of the tracked files as they are now, alone in ``root``, committed."""
     work = root / "main"
@@ -117,8 +124,7 @@ def test_a_copy_with_nothing_beside_it_builds_a_target_and_only_what_it_needs(wi
 
 def test_the_targets_write_no_tracked_file_and_nothing_unignored(wired):
     work, _ = wired
-    assert git(work, "status", "--porcelain", "--untracked-files=all", "--", ".",
-               ":!config/changed.yaml") == ""  # written by the rerun test below
+    assert written_files(work) == ""
 
 
 def test_a_rerun_plans_nothing_and_a_weight_change_only_its_dependants(wired):

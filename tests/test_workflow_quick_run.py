@@ -15,7 +15,7 @@ import yaml
 
 from poiseuille_control.artefacts import read_h5
 
-from .test_workflow import copy_workflow, git, planned_rules, snakemake, with_config
+from .test_workflow import copy_workflow, planned_rules, snakemake, with_config, written_files
 
 pytestmark = [pytest.mark.e2e, pytest.mark.full_run]
 
@@ -46,9 +46,7 @@ def test_quick_workflow_produces_every_figure_and_table(finished, published):
 def test_the_run_writes_no_tracked_file_and_nothing_unignored(finished):
     """After the whole DAG the checkout is clean, so an
     artefact's git_revision never gets '+dirty' from the workflow's own writes."""
-    changed = git(finished, "status", "--porcelain", "--untracked-files=all",
-                  "--", ".", ":!config/changed.yaml")  # written by the rerun tests below
-    assert changed == ""
+    assert written_files(finished) == ""
     assert (finished / "results/tables/summary.md").stat().st_size > 1000
 
 
