@@ -154,3 +154,5 @@ transition:                  # transition thresholds by 3-D DNS (`make transitio
     expand: 4.0
     max_expansions: 3
     max_runs: 30
+    controlled_margin: 1.0   # a controlled search starts from the open loop's bracket widened
+                             # 2x each way (then by `expand` if its threshold moved more)

@@ -139,3 +139,4 @@ transition:                  # one tiny bisection step per job: wiring, not thre
     E_high: 1.0e-4
     rel_width: 0.1
     max_runs: 1              # one run: t <= 1 decides nothing, the search stops 'undecided'
+    controlled_margin: 1.0   # the wiring (no OL bracket here: the controlled start E_low)

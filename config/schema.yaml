@@ -356,3 +356,4 @@ properties:
           expand: {type: number, exclusiveMinimum: 1}
           max_expansions: {type: integer, minimum: 0}
           max_runs: {type: integer, minimum: 1}
+          controlled_margin: {type: number, exclusiveMinimum: 0}

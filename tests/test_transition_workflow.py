@@ -1,6 +1,6 @@
-"""`snakemake transition` on config/quick.yaml (docs/transition.md): every search, the table,
-the rerun of the bracketing runs and both figures, through Snakemake; a second run does
-nothing.  Needs the DNS (``make install-dns``); one tiny run per search.
+"""`snakemake transition` on config/quick.yaml (docs/transition.md): every search (the
+controlled ones started from the open loop's), the table and both figures, through Snakemake;
+a second run does nothing.  Needs the DNS (``make install-dns``); one tiny run per search.
 
 Runs on a temporary copy of the workflow (see test_workflow.copy_workflow).
 """
@@ -8,6 +8,7 @@ Runs on a temporary copy of the workflow (see test_workflow.copy_workflow).
 from __future__ import annotations
 
 import csv
+import json
 
 import pytest
 import yaml
@@ -41,8 +42,10 @@ def test_every_search_its_table_and_both_figures(transitioned):
     for controller in controllers:
         fine, attrs = read_h5(out / f"{controller}_vortices_fine.h5")
         assert attrs["resolution"] == "fine" and float(attrs["dt"]) == 0.05
-        assert read_h5(out / "histories" / f"{controller}_vortices.h5")[1]["controller"] \
-            == controller
+        base, attrs = read_h5(out / f"{controller}_vortices_base.h5")
+        assert len(base["seconds"]) == len(base["E0"]) == 1
+        if controller != "ol":  # started from the open loop's (unbracketed here: E_low)
+            assert json.loads(attrs["bracket"])["controlled_margin"] == 1.0
     for name in ("energy_histories", "thresholds"):
         assert (out / f"{name}.png").stat().st_size > 0
 

@@ -9,7 +9,6 @@ import pytest
 from poiseuille_control.io.artefacts import read_h5, write_h5
 from poiseuille_control.workflow.stages.transition import (
     COLUMNS,
-    histories_stage,
     read_record,
     threshold_stage,
     thresholds_table_stage,
@@ -18,15 +17,72 @@ from poiseuille_control.workflow.stages.transition import (
 )
 
 
+def _run(E0, outcome, n=3):
+    from poiseuille_control.cfd.dns.transition import RunResult
+
+    t = np.linspace(0.0, 1.0, n)
+    return RunResult(E0, outcome, t, E0 * (1 + t), 2.0 + t, 12.5)
+
+
 def test_the_record_round_trips_and_belongs_to_its_search_only(tmp_path):
     path = tmp_path / "records" / "ol_vortices.checkpoint.h5"
     assert read_record(path, "abc") == {}
-    write_record(path, "abc", {1e-6: "laminar", 4e-6: "turbulent"}, {1e-6: 12.5})
-    assert read_record(path, "abc") == {1e-6: "laminar", 4e-6: "turbulent"}
+    write_record(path, "abc", {1e-6: _run(1e-6, "laminar"), 4e-6: _run(4e-6, "turbulent", 5)})
+    back = read_record(path, "abc")
+    assert {E0: r.outcome for E0, r in back.items()} == {1e-6: "laminar", 4e-6: "turbulent"}
+    assert back[4e-6].seconds == 12.5 and len(back[4e-6].t) == 5  # each run's history kept
+    np.testing.assert_array_equal(back[4e-6].E, _run(4e-6, "turbulent", 5).E)
     assert read_record(path, "another search") == {}
     assert not list(path.parent.glob("*.tmp"))  # written via a temporary file, renamed
     path.write_bytes(b"truncated")
     assert read_record(path, "abc") == {}  # unreadable: start afresh, do not fail
+
+
+def _search(tmp_path, **over):
+    """threshold_stage's keywords: an open-loop vortex search on a tiny box."""
+    kw = dict(output=str(tmp_path / "ol_vortices_base.h5"),
+              record=str(tmp_path / "records" / "ol_vortices_base.checkpoint.h5"),
+              controller="ol", disturbance="vortices", reynolds=2000.0,
+              box={"Lx": 2 * np.pi, "Lz": 2 * np.pi / 2.044, "nx": 4, "ny": 24, "nz": 8},
+              dt=0.05, horizon=0.5, sample_every=5, N=16, discretisation="weak", r=128.0,
+              noise_fraction=0.01, seed=0,
+              criterion={"turbulent_energy": 1e-2, "turbulent_time": 50.0,
+                         "laminar_fraction": 0.1, "decay_fraction": 0.1},
+              bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1})
+    return kw | over
+
+
+def test_a_search_keeps_its_bracketing_runs_and_a_controlled_one_starts_from_it(
+        tmp_path, monkeypatch):
+    """With runs whose outcome is 'turbulent' above a known E0 (no DNS): the search converges
+    to it, its artefact holds the bracketing runs' E(t) (what the figures draw), and an LQR
+    search given the open loop's artefact starts at its bracket widened by start_margin."""
+    from poiseuille_control.cfd.dns import transition
+
+    calls = []
+
+    def fake_run(case, E0, *args, **kwargs):
+        calls.append(E0)
+        return _run(E0, "turbulent" if E0 > 3e-6 else "laminar")
+
+    monkeypatch.setattr(transition, "run_to_outcome", fake_run)
+    kw = _search(tmp_path)
+    threshold_stage(**kw)
+    data, attrs = read_h5(kw["output"])
+    assert attrs["status"] == "converged"
+    assert data["E_laminar"] <= 3e-6 < data["E_turbulent"] <= 1.1 * data["E_laminar"]
+    for kind in ("laminar", "turbulent"):
+        assert float(data[f"{kind}/E0"]) == data[f"E_{kind}"]
+        np.testing.assert_allclose(data[f"{kind}/E"], _run(data[f"E_{kind}"], kind).E)
+    assert len(data["seconds"]) == len(data["E0"]) == len(calls)
+    calls.clear()
+    lqr = _search(tmp_path, controller="lqr", output=str(tmp_path / "lqr_vortices_base.h5"),
+                  record=str(tmp_path / "records" / "lqr.checkpoint.h5"),
+                  start_from=kw["output"], start_margin=1.0)
+    threshold_stage(**lqr)
+    assert calls[:2] == [pytest.approx(data["E_laminar"] / 2),
+                         pytest.approx(data["E_turbulent"] * 2)]
+    assert read_h5(lqr["output"])[1]["status"] == "converged"
 
 
 def test_the_table_has_the_stated_columns_and_one_row_per_search(tmp_path):
@@ -120,40 +176,16 @@ def test_the_fine_lqg_search_starts_around_the_base_searchs_bracket(tmp_path):
     assert len(designs) == 1 and designs[0].startswith("K: ") and "; L: " in designs[0]
 
 
-def test_the_bracketing_runs_are_rerun_from_the_search_and_drawn(tmp_path):
-    """histories_stage reruns the search's laminar and turbulent ends with the search's own
-    parameters (read back from its artefact, written as threshold_stage writes it); the
-    figures stage draws both figures."""
-    pytest.importorskip("dedalus", reason="Dedalus 3 not installed (make install-dns)")
-    params = dict(controller="lqr", disturbance="vortices", reynolds=2000.0,
-                  box={"Lx": 2 * np.pi, "Lz": 2 * np.pi / 2.044, "nx": 4, "ny": 24, "nz": 8},
-                  dt=0.05, horizon=0.5, sample_every=5, N=16, discretisation="weak", r=128.0,
-                  noise_fraction=0.01, seed=0,
-                  criterion={"turbulent_energy": 2e-5, "turbulent_time": 0.0,
-                             "laminar_fraction": 0.1, "decay_fraction": 0.1,
-                             "shear_ratio": None},
-                  bracket={"E_low": 1e-6, "E_high": 1e-4, "rel_width": 0.1},
-                  resolution="base", status="converged")
-    search = tmp_path / "lqr_vortices_base.h5"
-    write_h5(str(search), {"E0": np.array([1e-6, 1e-4]),
-                           "outcome": np.array([b"laminar", b"turbulent"]),
-                           "E_laminar": 1e-6, "E_turbulent": 1e-4,
-                           "E_threshold": 1e-5}, params)
-    history = tmp_path / "lqr_vortices_history.h5"
-    histories_stage(str(history), str(search))
-    runs, attrs = read_h5(history)
-    assert attrs["controller"] == "lqr" and attrs["disturbance"] == "vortices"
-    for kind, E0 in (("laminar", 1e-6), ("turbulent", 1e-4)):
-        assert float(runs[f"{kind}/E0"]) == E0
-        assert runs[f"{kind}/E"][0] == pytest.approx(E0, rel=1e-6)
-    # the same early stop as the search's runs: E >= 2e-5 decides at the first check
-    assert runs["turbulent/outcome"] == b"turbulent"
-    assert runs["turbulent/t"][-1] == pytest.approx(0.25)
-    assert runs["laminar/outcome"] == b"undecided"  # E grows over t <= 0.5: no verdict
-    assert runs["laminar/t"][-1] == pytest.approx(0.5)
+def test_the_figures_are_drawn_from_the_searches(tmp_path, monkeypatch):
+    from poiseuille_control.cfd.dns import transition
+
+    monkeypatch.setattr(transition, "run_to_outcome", lambda case, E0, *a, **k: _run(
+        E0, "turbulent" if E0 > 3e-6 else "laminar"))
+    kw = _search(tmp_path)
+    threshold_stage(**kw)
     csv_path, md = tmp_path / "thresholds.csv", tmp_path / "thresholds.md"
-    thresholds_table_stage([str(search)], str(csv_path), str(md))
-    transition_figures_stage([str(history)], str(csv_path), str(tmp_path / "energy"),
+    thresholds_table_stage([kw["output"]], str(csv_path), str(md))
+    transition_figures_stage([kw["output"]], str(csv_path), str(tmp_path / "energy"),
                              str(tmp_path / "bars"))
     for stem in ("energy", "bars"):
         assert (tmp_path / f"{stem}.png").stat().st_size > 0

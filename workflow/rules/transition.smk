@@ -25,7 +25,6 @@ rule transition_threshold:
         controller="|".join(TR_CONTROLLERS),
         disturbance="|".join(TR_DISTURBANCES),
         resolution="base|fine",
-    priority: 1  # the searches (and the fine ones waiting on them) before the history reruns
     threads: 1
     resources:
         mpi=TRANSITION["ranks"],
@@ -40,6 +39,7 @@ rule transition_threshold:
         disturbance=lambda w: w.disturbance,
         reynolds=TRANSITION["reynolds"],
         resolution=lambda w: w.resolution,
+        start_margin=transition_margin,
         box=lambda w: transition_box(w.disturbance, w.resolution),
         dt=lambda w: transition_dt(w.resolution),
         horizon=TRANSITION["horizon"],
@@ -84,32 +84,9 @@ rule transition_thresholds:
         "../scripts/stage.py"
 
 
-rule transition_history:
-    input:
-        search=f"{TR}/{{controller}}_{{disturbance}}_base.h5",
-    output:
-        output=f"{TR}/histories/{{controller}}_{{disturbance}}.h5",
-    log:
-        f"{RESULTS}/logs/studies/transition/history_{{controller}}_{{disturbance}}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/transition/history_{{controller}}_{{disturbance}}.tsv"
-    wildcard_constraints:
-        controller="|".join(TR_CONTROLLERS),
-        disturbance="|".join(TR_DISTURBANCES),
-    threads: 1
-    resources:
-        mpi=TRANSITION["ranks"],
-        runtime=60,
-        mem_mb=2000,
-    params:
-        **stage("transition.histories_stage"),
-    script:
-        "../scripts/stage.py"
-
-
 rule transition_figures:
     input:
-        histories=[f"{TR}/histories/{c}_{d}.h5" for c in TR_CONTROLLERS for d in TR_DISTURBANCES],
+        searches=[f"{TR}/{c}_{d}_base.h5" for c in TR_CONTROLLERS for d in TR_DISTURBANCES],
         thresholds=f"{TR}/thresholds.csv",
     output:
         f"{TR}/energy_histories.png",

@@ -44,7 +44,20 @@ def transition_dt(resolution):
 
 
 def transition_start(wildcards):
-    """The fine search starts from the base search's bracket (its artefact)."""
-    if wildcards.resolution != "fine":
-        return {}
-    return {"start_from": f"{TR}/{wildcards.controller}_{wildcards.disturbance}_base.h5"}
+    """Where a search starts: the fine search from its base search's bracket; a controlled
+    base search from the open loop's (if ``bracket.controlled_margin`` is set and the open
+    loop is searched); else from ``E_low``, ``E_high``."""
+    if wildcards.resolution == "fine":
+        return {"start_from": f"{TR}/{wildcards.controller}_{wildcards.disturbance}_base.h5"}
+    if transition_margin(wildcards) is not None:
+        return {"start_from": f"{TR}/ol_{wildcards.disturbance}_base.h5"}
+    return {}
+
+
+def transition_margin(wildcards):
+    """The widening of the start bracket (None: the stage's default, ``rel_width``)."""
+    margin = TRANSITION["bracket"].get("controlled_margin")
+    controlled = wildcards.controller != "ol" and "ol" in TR_CONTROLLERS
+    if wildcards.resolution == "base" and controlled and margin is not None:
+        return margin
+    return None

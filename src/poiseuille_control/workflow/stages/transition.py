@@ -27,7 +27,7 @@ from ...io.artefacts import read_h5, write_h5
 from ...io.atomic import write_text
 from ...report.tables import markdown_table, to_csv
 
-__all__ = ["COLUMNS", "histories_stage", "read_record", "threshold_stage",
+__all__ = ["COLUMNS", "read_record", "threshold_stage",
            "thresholds_table_stage", "transition_figures_stage", "write_record"]
 
 COLUMNS = ("controller", "disturbance", "reynolds", "E_threshold", "E_laminar", "E_turbulent",
@@ -57,7 +57,7 @@ def _identity(params: Mapping[str, Any]) -> str:
     return hashlib.sha256((text + stage_code("transition.threshold_stage")).encode()).hexdigest()
 
 
-def read_record(path: str | os.PathLike, identity: str) -> dict[float, str]:
+def read_record(path: str | os.PathLike, identity: str) -> dict[float, Any]:
     """The runs done so far by the search ``identity`` ({} if none, or another search's).
 
     Parameters
@@ -69,9 +69,12 @@ def read_record(path: str | os.PathLike, identity: str) -> dict[float, str]:
 
     Returns
     -------
-    dict of float to str
-        E0 -> outcome.
+    dict of float to RunResult
+        E0 -> the run (:class:`~poiseuille_control.cfd.dns.transition.RunResult`: outcome,
+        history, seconds).
     """
+    from ...cfd.dns.transition import RunResult
+
     path = Path(path)
     if not path.exists():
         return {}
@@ -80,16 +83,22 @@ def read_record(path: str | os.PathLike, identity: str) -> dict[float, str]:
             if f.attrs.get("identity") != identity:
                 _LOG.info("record %s is of another search: starting afresh", path)
                 return {}
-            E0 = np.asarray(f["E0"], dtype=float)
-            outcome = [s.decode() if isinstance(s, bytes) else str(s) for s in f["outcome"]]
-    except (OSError, KeyError) as err:
+            runs = {}
+            for i, (E0, outcome, seconds) in enumerate(zip(
+                    np.asarray(f["E0"], dtype=float), f["outcome"], f["seconds"],
+                    strict=True)):
+                h = f[f"runs/{i}"]
+                runs[float(E0)] = RunResult(
+                    float(E0), outcome.decode() if isinstance(outcome, bytes) else str(outcome),
+                    *(np.asarray(h[k], dtype=float) for k in ("t", "E", "shear")),
+                    float(seconds))
+    except (OSError, KeyError, ValueError) as err:
         _LOG.warning("record %s unreadable (%s): starting afresh", path, err)
         return {}
-    return dict(zip(E0.tolist(), outcome, strict=True))
+    return runs
 
 
-def write_record(path: str | os.PathLike, identity: str, runs: Mapping[float, str],
-                 seconds: Mapping[float, float]) -> None:
+def write_record(path: str | os.PathLike, identity: str, runs: Mapping[float, Any]) -> None:
     """Write the record atomically (a temporary file beside it, then a rename).
 
     Parameters
@@ -98,10 +107,9 @@ def write_record(path: str | os.PathLike, identity: str, runs: Mapping[float, st
         The record file.
     identity : str
         The search's hash.
-    runs : mapping of float to str
-        E0 -> outcome.
-    seconds : mapping of float to float
-        E0 -> wall-clock seconds of its run (nan if not known).
+    runs : mapping of float to RunResult
+        E0 -> the run: its outcome, seconds and history are kept (the figures draw the
+        bracketing runs' E(t) from them).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -110,8 +118,11 @@ def write_record(path: str | os.PathLike, identity: str, runs: Mapping[float, st
     with h5py.File(tmp, "w") as f:
         f.attrs["identity"] = identity
         f.create_dataset("E0", data=np.asarray(E0, dtype=float))
-        f.create_dataset("outcome", data=np.asarray([runs[e] for e in E0], dtype="S16"))
-        f.create_dataset("seconds", data=np.asarray([seconds.get(e, math.nan) for e in E0]))
+        f.create_dataset("outcome", data=np.asarray([runs[e].outcome for e in E0], dtype="S16"))
+        f.create_dataset("seconds", data=np.asarray([runs[e].seconds for e in E0], dtype=float))
+        for i, e in enumerate(E0):
+            for key in ("t", "E", "shear"):
+                f.create_dataset(f"runs/{i}/{key}", data=np.asarray(getattr(runs[e], key)))
     os.replace(tmp, path)
 
 
@@ -119,7 +130,8 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                     reynolds: float, box: dict, dt: float, horizon: float, sample_every: int,
                     N: int, discretisation: str, r: float, noise_fraction: float, seed: int,
                     criterion: dict, bracket: dict, resolution: str = "base",
-                    start_from: str | None = None, s: float = 2.0**-6,
+                    start_from: str | None = None, start_margin: float | None = None,
+                    s: float = 2.0**-6,
                     process_noise: str = "tuned-outer", outputs: str = "both",
                     shear_stress: bool = True, control_cutoff: dict | None = None,
                     min_growth: dict | None = None) -> None:
@@ -163,9 +175,12 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
     resolution : str, optional
         'base' or 'fine' (the same search on a finer grid: the resolution uncertainty).
     start_from : str, optional
-        Another search's artefact (the fine search: the base one's): start from its bracket,
-        widened by ``rel_width`` at each end (:func:`~poiseuille_control.cfd.dns.thresholds.
-        bracket_around`), not from ``E_low`` and ``E_high``.
+        Another search's artefact: start from its bracket widened by ``start_margin`` at
+        each end (:func:`~poiseuille_control.cfd.dns.thresholds.bracket_around`), not from
+        ``E_low`` and ``E_high``.  The fine search starts from the base one's; a controlled
+        search from the open loop's (config ``bracket.controlled_margin``).
+    start_margin : float, optional
+        That widening (default ``rel_width``: a fine search's threshold moves by less).
     s, process_noise : float, str, optional
         LQG: the estimator's measurement-noise weight and process noise (config ``lqe``).
     outputs, shear_stress : str, bool, optional
@@ -184,8 +199,9 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
     E_low, E_high = float(bracket["E_low"]), float(bracket["E_high"])
     if start_from is not None:
         first, _ = read_h5(start_from)
+        margin = float(bracket["rel_width"] if start_margin is None else start_margin)
         E_low, E_high = bracket_around(float(first["E_laminar"]), float(first["E_turbulent"]),
-                                       float(bracket["rel_width"]), (E_low, E_high))
+                                       margin, (E_low, E_high))
     params = {"controller": controller, "disturbance": disturbance, "reynolds": reynolds,
               "box": box, "dt": dt, "horizon": horizon, "sample_every": sample_every, "N": N,
               "discretisation": discretisation, "r": r, "noise_fraction": noise_fraction,
@@ -214,30 +230,38 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
         _LOG.info("min-growth design: %s", line)
     crit = _criterion(criterion)
     done = read_record(record, identity)
-    seconds: dict[float, float] = {}
     if done:
         _LOG.info("resuming: %d runs done", len(done))
 
     def run(E0: float) -> str:
-        if E0 in done:
-            return done[E0]
-        result = run_to_outcome(case, E0, crit, float(dt), float(horizon), int(sample_every))
-        _LOG.info("E0 = %.6g: %s at t = %.4g (max E %.4g, max shear %.4g, %.1f s)", E0,
-                  result.outcome, result.t[-1], np.max(result.E), np.max(result.shear),
-                  result.seconds)
-        done[E0], seconds[E0] = result.outcome, result.seconds
-        write_record(record, identity, done, seconds)
-        return result.outcome
+        if E0 not in done:
+            result = run_to_outcome(case, E0, crit, float(dt), float(horizon),
+                                    int(sample_every))
+            _LOG.info("E0 = %.6g: %s at t = %.4g (max E %.4g, max shear %.4g, %.1f s)", E0,
+                      result.outcome, result.t[-1], np.max(result.E), np.max(result.shear),
+                      result.seconds)
+            done[E0] = result
+            write_record(record, identity, done)
+        return done[E0].outcome
 
     b = {k: bracket[k] for k in ("expand", "max_expansions", "max_runs") if k in bracket}
     result = bisect_threshold(run, E_low, E_high, rel_width=float(bracket["rel_width"]), **b)
     _LOG.info("%s / %s: %s, E in (%.6g, %.6g]", controller, disturbance, result.status,
               result.E_laminar, result.E_turbulent)
+    ends = {}
+    for kind in ("laminar", "turbulent"):  # the bracketing runs' histories (the figures)
+        E0 = getattr(result, f"E_{kind}")
+        if math.isfinite(E0):
+            end = done[E0]
+            ends |= {f"{kind}/E0": E0, f"{kind}/t": end.t, f"{kind}/E": end.E,
+                     f"{kind}/shear": end.shear,
+                     f"{kind}/outcome": np.array(end.outcome, dtype="S16")}
     write_h5(output, {
         "E0": np.array([e for e, _ in result.runs], dtype=float),
         "outcome": np.array([o for _, o in result.runs], dtype="S16"),
+        "seconds": np.array([done[e].seconds for e, _ in result.runs], dtype=float),
         "E_laminar": result.E_laminar, "E_turbulent": result.E_turbulent,
-        "E_threshold": result.E_threshold,
+        "E_threshold": result.E_threshold, **ends,
     }, params | {"status": result.status, "rel_width_reached": result.rel_width,
                  "designs": list(case.designs)})
 
@@ -288,68 +312,14 @@ def thresholds_table_stage(inputs: Sequence[str], csv_path: str, md_path: str) -
     write_text(md_path, "\n".join(lines))
 
 
-def _attr_json(value: Any) -> Any:
-    """An artefact attribute stored as JSON (nested values) back as Python."""
-    return json.loads(value) if isinstance(value, str) and value[:1] in "[{" else value
-
-
-def histories_stage(output: str, search: str) -> None:
-    """E(t) of the two runs bracketing a search's threshold, run again from its artefact.
-
-    The search keeps only each run's outcome; the runs are deterministic (seeded noise, one
-    rank), so the largest laminar and smallest turbulent E0 are rerun here with the search's
-    own parameters (its artefact's attributes) and criterion, to the same early stop.
-
-    Parameters
-    ----------
-    output : str
-        The artefact: ``{laminar,turbulent}/{t,E,shear}`` of each end the search found.
-    search : str
-        A :func:`threshold_stage` artefact.
-    """
-    from ...cfd.dns.transition import make_case, run_to_outcome
-
-    data, attrs = read_h5(search)
-    p = {key: _attr_json(attrs[key]) for key in (
-        "controller", "disturbance", "reynolds", "box", "dt", "horizon", "sample_every", "N",
-        "discretisation", "r", "noise_fraction", "seed", "criterion")}
-    extra = {key: _attr_json(attrs[key]) for key in ("s", "process_noise", "outputs",
-                                                      "shear_stress") if key in attrs}
-    if "min_growth" in attrs:
-        extra["min_growth"] = {k: (tuple(v) if k == "starts" else v)
-                               for k, v in _attr_json(attrs["min_growth"]).items()}
-    if "control_cutoff" in attrs:
-        cut = _attr_json(attrs["control_cutoff"])
-        extra["control_cutoff"] = (int(cut["kx"]), int(cut["kz"]))
-    case = make_case(_box(p["box"], p["reynolds"]), p["disturbance"], p["controller"],
-                     N=int(p["N"]),
-                     discretisation=p["discretisation"], r=float(p["r"]),
-                     noise_fraction=float(p["noise_fraction"]), seed=int(p["seed"]),
-                     **{k: (bool(v) if k == "shear_stress" else v) for k, v in extra.items()})
-    crit = _criterion(p["criterion"])
-    out: dict[str, Any] = {}
-    for kind in ("laminar", "turbulent"):
-        E0 = float(data[f"E_{kind}"])
-        if not math.isfinite(E0):
-            continue
-        run = run_to_outcome(case, E0, crit, float(p["dt"]), float(p["horizon"]),
-                             int(p["sample_every"]))
-        _LOG.info("%s / %s, E0 = %.6g: %s (the search's: %s)", p["controller"],
-                  p["disturbance"], E0, run.outcome, kind)
-        out |= {f"{kind}/t": run.t, f"{kind}/E": run.E, f"{kind}/shear": run.shear,
-                f"{kind}/E0": E0, f"{kind}/outcome": np.array(run.outcome, dtype="S16")}
-    write_h5(output, out, {"controller": p["controller"], "disturbance": p["disturbance"],
-                           "search": os.path.basename(search)})
-
-
-def transition_figures_stage(histories: Sequence[str], thresholds: str, energy_stem: str,
+def transition_figures_stage(searches: Sequence[str], thresholds: str, energy_stem: str,
                              bars_stem: str) -> None:
     """The E(t) figure of the bracketing runs and the bar chart of the thresholds.
 
     Parameters
     ----------
-    histories : sequence of str
-        The :func:`histories_stage` artefacts.
+    searches : sequence of str
+        The base :func:`threshold_stage` artefacts (their bracketing runs' E(t)).
     thresholds : str
         ``thresholds.csv`` (:func:`thresholds_table_stage`).
     energy_stem, bars_stem : str
@@ -360,7 +330,7 @@ def transition_figures_stage(histories: Sequence[str], thresholds: str, energy_s
     from ...report.plots.transition import energy_histories_figure, thresholds_figure
 
     runs = []
-    for path in histories:
+    for path in searches:
         data, attrs = read_h5(path)
         entry: dict[str, Any] = {"controller": str(attrs["controller"]),
                                  "disturbance": str(attrs["disturbance"])}
