@@ -9,7 +9,9 @@ import pytest
 from poiseuille_control.io.artefacts import read_h5, write_h5
 from poiseuille_control.workflow.stages.transition import (
     COLUMNS,
+    gain_stage,
     read_record,
+    read_wave_design,
     threshold_stage,
     thresholds_table_stage,
     transition_figures_stage,
@@ -189,3 +191,33 @@ def test_the_figures_are_drawn_from_the_searches(tmp_path, monkeypatch):
                              str(tmp_path / "bars"))
     for stem in ("energy", "bars"):
         assert (tmp_path / f"{stem}.png").stat().st_size > 0
+
+
+def test_a_search_runs_on_its_gain_artefacts(tmp_path, monkeypatch):
+    """gain_stage writes each wave's K (and L) once; threshold_stage(gains=...) runs on
+    exactly those gains, and other gains make another search (its record is not reused)."""
+    from poiseuille_control.cfd.dns import transition
+
+    kw = _search(tmp_path, controller="lqg", disturbance="oblique",
+                 box={"Lx": 2 * np.pi, "Lz": 2 * np.pi, "nx": 8, "ny": 24, "nz": 8},
+                 bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1, "max_runs": 1})
+    gains = []
+    for i, j in transition.wave_indices(transition.Box(2 * np.pi, 2 * np.pi, 8, 24, 8, 2000.0),
+                                        "oblique"):
+        gains.append(str(tmp_path / f"gains_{i}_{j}.h5"))
+        gain_stage(gains[-1], "lqg", 2000.0, kw["box"], i, j, kw["N"], "weak", 128.0)
+    designs = [read_wave_design(g) for g in gains]
+    assert designs[0].L_complex is not None and designs[0].reason == ""
+    seen = []
+    monkeypatch.setattr(transition, "run_to_outcome", lambda case, E0, *a, **k: (
+        seen.append(case), _run(E0, "laminar"))[1])
+    threshold_stage(**kw, gains=gains)
+    for (model, K), design, est in zip(seen[0].controlled, designs, seen[0].estimators,
+                                       strict=True):
+        np.testing.assert_array_equal(K, design.K_complex)
+        np.testing.assert_array_equal(est, design.L_complex)
+    np.testing.assert_array_equal(designs[1].K_complex, seen[0].extra_modes[0][1])
+    write_h5(gains[0], {"K_complex": 2 * designs[0].K_complex,
+                        "L_complex": designs[0].L_complex})
+    threshold_stage(**kw, gains=gains)
+    assert len(seen) == 2  # new gains: the record's run is not taken

@@ -56,14 +56,44 @@ rule transition_threshold:
         outputs=config["outputs"],
         shear_stress=config["shear_stress"],
         control_cutoff=TRANSITION.get("control_cutoff"),
-        min_growth={
-            "order": config["studies"]["min_growth"]["order"],
-            "starts": config["studies"]["min_growth"]["starts"],
-            "max_rounds": config["studies"]["min_growth"]["rounds"],
-            "decay_floor": config["studies"]["min_growth"]["decay_floor"],
-        },
+        min_growth=TR_MIN_GROWTH,
         criterion=TRANSITION["criterion"],
         bracket=TRANSITION["bracket"],
+    script:
+        "../scripts/stage.py"
+
+
+rule transition_gain:
+    output:
+        output=f"{TR}/gains/{{controller}}_{{disturbance}}_{{i}}_{{j}}.h5",
+    log:
+        f"{RESULTS}/logs/studies/transition/gain_{{controller}}_{{disturbance}}_{{i}}_{{j}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/transition/gain_{{controller}}_{{disturbance}}_{{i}}_{{j}}.tsv"
+    wildcard_constraints:
+        controller="|".join(c for c in TR_CONTROLLERS if c != "ol"),
+        disturbance="|".join(TR_DISTURBANCES),
+        i=r"\d+",
+        j=r"-?\d+",
+    threads: 1
+    resources:
+        runtime=30,  # minutes; seconds for LQ gains, up to minutes for min-growth
+        mem_mb=2000,
+    params:
+        **stage("transition.gain_stage"),
+        controller=lambda w: w.controller,
+        reynolds=TRANSITION["reynolds"],
+        box=lambda w: {k: transition_box(w.disturbance)[k] for k in ("Lx", "Lz")},
+        i=lambda w: int(w.i),
+        j=lambda w: int(w.j),
+        N=TRANSITION["N"],
+        discretisation=config["discretisation"],
+        r=TRANSITION["r"],
+        s=config["lqe"]["s"],
+        process_noise=config["lqe"]["process_noise"],
+        outputs=config["outputs"],
+        shear_stress=config["shear_stress"],
+        min_growth=TR_MIN_GROWTH,
     script:
         "../scripts/stage.py"
 

@@ -1,6 +1,8 @@
 # Constants and helpers of the transition rules (workflow/rules/transition.smk).
 import math
 
+from poiseuille_control.cfd.dns.box import Box
+from poiseuille_control.cfd.dns.transition import wave_indices
 from poiseuille_control.workflow.verify import CHECKPOINT_SUFFIX
 
 TRANSITION = config["transition"]
@@ -10,6 +12,12 @@ TR_DISTURBANCES = list(TRANSITION["disturbances"])
 
 
 TR_FINE_CONTROLLERS = TRANSITION.get("fine_controllers", TR_CONTROLLERS)
+TR_MIN_GROWTH = {  # the min-growth designs' options (docs/min_growth.md)
+    "order": config["studies"]["min_growth"]["order"],
+    "starts": config["studies"]["min_growth"]["starts"],
+    "max_rounds": config["studies"]["min_growth"]["rounds"],
+    "decay_floor": config["studies"]["min_growth"]["decay_floor"],
+}
 
 
 def transition_resolutions(disturbance, controller):
@@ -43,15 +51,29 @@ def transition_dt(resolution):
     return TRANSITION.get("fine_dt", TRANSITION["dt"]) if resolution == "fine" else TRANSITION["dt"]
 
 
+def transition_waves(controller, disturbance):
+    """The controlled waves' indices (i, j) of a case, the disturbance's first (none in open
+    loop): its own waves, or every wave up to ``control_cutoff``."""
+    if controller == "ol":
+        return []
+    cut = TRANSITION.get("control_cutoff")
+    box = Box(reynolds=TRANSITION["reynolds"], **transition_box(disturbance))
+    return wave_indices(box, disturbance, None if cut is None else (cut["kx"], cut["kz"]))
+
+
 def transition_start(wildcards):
-    """Where a search starts: the fine search from its base search's bracket; a controlled
-    base search from the open loop's (if ``bracket.controlled_margin`` is set and the open
-    loop is searched); else from ``E_low``, ``E_high``."""
+    """A search's inputs: its waves' gain artefacts, and where it starts: the fine search
+    from its base search's bracket; a controlled base search from the open loop's (if
+    ``bracket.controlled_margin`` is set and the open loop is searched); else from
+    ``E_low``, ``E_high``."""
+    c, d = wildcards.controller, wildcards.disturbance
+    waves = transition_waves(c, d)
+    inputs = {"gains": [f"{TR}/gains/{c}_{d}_{i}_{j}.h5" for i, j in waves]} if waves else {}
     if wildcards.resolution == "fine":
-        return {"start_from": f"{TR}/{wildcards.controller}_{wildcards.disturbance}_base.h5"}
+        return inputs | {"start_from": f"{TR}/{c}_{d}_base.h5"}
     if transition_margin(wildcards) is not None:
-        return {"start_from": f"{TR}/ol_{wildcards.disturbance}_base.h5"}
-    return {}
+        return inputs | {"start_from": f"{TR}/ol_{d}_base.h5"}
+    return inputs
 
 
 def transition_margin(wildcards):

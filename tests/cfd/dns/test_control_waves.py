@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from poiseuille_control.cfd.dns.box import Box
-from poiseuille_control.cfd.dns.transition import control_waves
+from poiseuille_control.cfd.dns.transition import (
+    WaveDesign,
+    control_waves,
+    make_case,
+    wave_indices,
+)
 from poiseuille_control.errors import InvalidValueError
 
 BOX = Box(Lx=2 * math.pi, Lz=math.pi, nx=8, ny=24, nz=8, reynolds=2000.0)
@@ -19,6 +24,30 @@ def test_the_waves_up_to_a_cutoff_each_once():
     # (0, 0) is the mean flow; (0, -j) is the conjugate of (0, j) in a real field
     assert (0, 0) not in indices and (0, -1) not in indices
     assert len(control_waves(BOX, 0, 1)) == 1
+
+
+def test_a_cases_waves_put_the_disturbances_own_first():
+    assert wave_indices(BOX, "vortices") == [(0, 1)]
+    assert wave_indices(BOX, "oblique") == [(1, 1), (1, -1)]  # and its mirror
+    assert wave_indices(BOX, "oblique", both_waves=False) == [(1, 1)]
+    cut = wave_indices(BOX, "oblique", (1, 2))
+    assert cut[0] == (1, 1) and sorted(cut) == sorted(
+        (round(kx), round(kz / 2)) for kx, kz in control_waves(BOX, 1, 2))
+    with pytest.raises(InvalidValueError, match="disturbance"):
+        wave_indices(BOX, "puffs")
+
+
+def test_gains_designed_elsewhere_are_used_one_per_wave():
+    """make_case(designs=...): the workflow's gain artefacts, not a design of its own."""
+    box = Box(Lx=2 * math.pi, Lz=math.pi, nx=8, ny=24, nz=8, reynolds=2000.0)
+    own = make_case(box, "oblique", "lqr", N=12)
+    doubled = [WaveDesign(2 * K) for _, K in own.controlled]
+    case = make_case(box, "oblique", "lqr", N=12, designs=doubled)
+    np.testing.assert_array_equal(case.K_complex, 2 * own.K_complex)
+    np.testing.assert_array_equal(case.extra_modes[0][1], 2 * own.extra_modes[0][1])
+    assert case.extra_modes[0][0].params.beta == -2.0  # the mirror wave (1, -1)
+    with pytest.raises(InvalidValueError, match="1 wave designs for 2"):
+        make_case(box, "oblique", "lqr", N=12, designs=doubled[:1])
 
 
 @pytest.mark.parametrize("cutoff", [(0, 0), (-1, 1), (4, 1), (1, 4)])

@@ -36,8 +36,8 @@ from .box import Box
 from .thresholds import Criterion
 from .timestepping import InitialState
 
-__all__ = ["CONTROLLERS", "DISTURBANCES", "Case", "RunResult", "SumOfFeedbacks",
-           "control_waves", "make_case", "run_to_outcome"]
+__all__ = ["CONTROLLERS", "DISTURBANCES", "Case", "RunResult", "SumOfFeedbacks", "WaveDesign",
+           "control_waves", "design_wave", "make_case", "run_to_outcome", "wave_indices"]
 
 LOGGER = logging.getLogger(__name__)
 CONTROLLERS = ("ol", "lqr", "lqg", "min_growth", "min_growth_of")
@@ -140,6 +140,19 @@ class Case:
         return oblique_waves(self.model, self.x_worst, E0)
 
 
+def _cutoff_indices(box: Box, kx_max: int, kz_max: int) -> list[tuple[int, int]]:
+    """The indices (i, j) of :func:`control_waves` (checked against the grid)."""
+    if kx_max < 0 or kz_max < 0 or kx_max + kz_max == 0:
+        raise InvalidValueError(f"control cut-off must be >= 0 and not both 0, got kx "
+                                f"{kx_max!r}, kz {kz_max!r}")
+    if kx_max > box.nx // 2 - 1 or kz_max > box.nz // 2 - 1:
+        raise InvalidValueError(f"control cut-off (kx {kx_max}, kz {kz_max}) beyond the grid "
+                                f"{box.nx} x {box.nz}: at most {box.nx // 2 - 1}, "
+                                f"{box.nz // 2 - 1}")
+    return [(i, j) for i in range(kx_max + 1) for j in range(-kz_max, kz_max + 1)
+            if (i, j) != (0, 0) and not (i == 0 and j < 0)]
+
+
 def control_waves(box: Box, kx_max: int, kz_max: int) -> list[tuple[float, float]]:
     """Every wave (i 2 pi / Lx, j 2 pi / Lz) of the box with 0 <= i <= kx_max, |j| <= kz_max.
 
@@ -165,25 +178,118 @@ def control_waves(box: Box, kx_max: int, kz_max: int) -> list[tuple[float, float
         If an index is negative, beyond the resolution (nx // 2 - 1, nz // 2 - 1), or both
         are zero.
     """
-    if kx_max < 0 or kz_max < 0 or kx_max + kz_max == 0:
-        raise InvalidValueError(f"control cut-off must be >= 0 and not both 0, got kx "
-                                f"{kx_max!r}, kz {kz_max!r}")
-    if kx_max > box.nx // 2 - 1 or kz_max > box.nz // 2 - 1:
-        raise InvalidValueError(f"control cut-off (kx {kx_max}, kz {kz_max}) beyond the grid "
-                                f"{box.nx} x {box.nz}: at most {box.nx // 2 - 1}, "
-                                f"{box.nz // 2 - 1}")
     ax, az = 2 * np.pi / box.Lx, 2 * np.pi / box.Lz
-    return [(i * ax, j * az) for i in range(kx_max + 1) for j in range(-kz_max, kz_max + 1)
-            if (i, j) != (0, 0) and not (i == 0 and j < 0)]
+    return [(i * ax, j * az) for i, j in _cutoff_indices(box, kx_max, kz_max)]
+
+
+def wave_indices(box: Box, disturbance: str, control_cutoff: tuple[int, int] | None = None,
+                 both_waves: bool = True) -> list[tuple[int, int]]:
+    """The controlled waves of a case as the box's wave indices (i, j), wave (i 2 pi / Lx,
+    j 2 pi / Lz): the disturbance's own first.
+
+    Parameters
+    ----------
+    box : Box
+        The domain (the disturbance's wave is its fundamental: (0, 1) for the vortices,
+        (1, 1) for the oblique pair).
+    disturbance : str
+        'vortices' or 'oblique'.
+    control_cutoff : tuple of int, optional
+        (kx_max, kz_max): every wave of :func:`control_waves`; else the disturbance's own
+        waves: (0, 1), or (1, 1) and its mirror (1, -1) (only (1, 1) if not ``both_waves``).
+    both_waves : bool, optional
+        See ``control_cutoff``.
+
+    Returns
+    -------
+    list of (int, int)
+        The indices, the disturbance's wave first.
+
+    Raises
+    ------
+    InvalidValueError
+        If ``disturbance`` is unknown or the cut-off is invalid (:func:`control_waves`).
+    """
+    if disturbance not in DISTURBANCES:
+        raise InvalidValueError(f"disturbance must be one of {DISTURBANCES}, got {disturbance!r}")
+    own = (0, 1) if disturbance == "vortices" else (1, 1)
+    if control_cutoff is not None:
+        return [own, *(w for w in _cutoff_indices(box, *control_cutoff) if w != own)]
+    return [own, (1, -1)] if disturbance == "oblique" and both_waves else [own]
+
+
+@dataclass(frozen=True)
+class WaveDesign:
+    """The gains of one controlled wave.
+
+    Parameters
+    ----------
+    K_complex : numpy.ndarray
+        The state-feedback gain on the complex paper states (eq. 8).
+    L_complex : numpy.ndarray or None
+        The estimator gain (eq. 12-16) of the output-feedback controllers, else None.
+    reason : str
+        Min-growth: why its gains are kept (``GrowthDesign.reason``); else ''.
+    """
+
+    K_complex: NDArray
+    L_complex: NDArray | None = None
+    reason: str = ""
+
+
+def design_wave(model: PlantModel, controller: str, r: float = 128.0, s: float = 2.0**-6,
+                process_noise: str = "tuned-outer", min_growth: dict | None = None
+                ) -> WaveDesign:
+    """The gains of ``controller`` at one wave's model.
+
+    Parameters
+    ----------
+    model : PlantModel
+        The wave's linear model.
+    controller : str
+        One of :data:`CONTROLLERS` but 'ol': 'lqr' (eq. 7-8 with weight ``r``), 'lqg' (that K
+        on the LQE gain, eq. 12-16), 'min_growth' (the min-growth K refined from the LQR
+        gain, docs/min_growth.md), 'min_growth_of' (that K on the min-growth L refined from
+        the LQE gain).
+    r, s, process_noise : float, float, str, optional
+        The LQR weight, the estimator's measurement-noise weight and process noise.
+    min_growth : dict, optional
+        Keyword arguments of :func:`~poiseuille_control.design.min_growth.
+        min_growth_feedback` (``order``, ``time_limit``, ``decay_floor``, ...).
+
+    Returns
+    -------
+    WaveDesign
+        K, and L where the controller estimates.
+
+    Raises
+    ------
+    InvalidValueError
+        If ``controller`` is not a designed one.
+    """
+    if controller not in CONTROLLERS[1:]:
+        raise InvalidValueError(f"controller must be one of {CONTROLLERS[1:]}, got "
+                                f"{controller!r}")
+    K = lqr(model, r).K_complex
+    L = lqe(model, s, process_noise).L_complex if controller in OUTPUT_FEEDBACK else None
+    if not controller.startswith("min_growth"):
+        return WaveDesign(K, L)
+    options = dict(min_growth or {})
+    k_design = min_growth_feedback(model, K, **options)
+    reason = f"K: {k_design.reason}"
+    if L is not None:
+        l_design = min_growth_estimator(model, L, **options)
+        L, reason = l_design.gain, f"{reason}; L: {l_design.reason}"
+    return WaveDesign(k_design.gain, L, reason)
 
 
 def make_case(box: Box, disturbance: str, controller: str, N: int = 40,
-              discretisation: str = "weak", r: float = 128.0, kx: float | None = None,
-              kz: float | None = None, noise_fraction: float = 0.01, seed: int = 0,
-              K_complex: NDArray | None = None, both_waves: bool = True,
-              s: float = 2.0**-6, process_noise: str = "tuned-outer", outputs: str = "both",
+              discretisation: str = "weak", r: float = 128.0, noise_fraction: float = 0.01,
+              seed: int = 0, both_waves: bool = True, s: float = 2.0**-6,
+              process_noise: str = "tuned-outer", outputs: str = "both",
               shear_stress: bool = True, control_cutoff: tuple[int, int] | None = None,
-              min_growth: dict | None = None) -> Case:
+              min_growth: dict | None = None,
+              designs: list[WaveDesign] | None = None) -> Case:
     """The :class:`Case` of a disturbance and controller in ``box``.
 
     Parameters
@@ -193,37 +299,32 @@ def make_case(box: Box, disturbance: str, controller: str, N: int = 40,
     disturbance : str
         'vortices' (mode (0, 2 pi / Lz)) or 'oblique' (mode (2 pi / Lx, 2 pi / Lz)).
     controller : str
-        One of :data:`CONTROLLERS`: 'ol'; 'lqr' and 'lqg' (the paper's); 'min_growth' (the
-        min-growth K refined from the LQR gain, docs/min_growth.md) and 'min_growth_of' (that
-        K on the min-growth estimator L refined from the LQE gain).
+        One of :data:`CONTROLLERS` (:func:`design_wave`).
     N : int, optional
-        The model's resolution.
+        The models' resolution.
     discretisation : str, optional
         The model (``build_model``): 'weak', the paper's design model, by default.
     r : float, optional
-        The LQR weight (eq. 7), when ``K_complex`` is not given.
-    kx, kz : float, optional
-        The controlled wave, instead of the box's fundamental ones.
+        The LQR weight (eq. 7).
     noise_fraction, seed : float, int, optional
         The vortices' noise.
-    K_complex : numpy.ndarray, optional
-        A gain designed elsewhere (e.g. a synthesis artefact) at this mode, N and R.
     both_waves : bool, optional
-        Oblique pair under LQR: control (kx, -kz) too (its own model and gain, the mirror
-        image of the first's), not only (kx, kz).
+        Oblique pair: control (kx, -kz) too (its own model and gain, the mirror image of the
+        first's), not only (kx, kz).
     s, process_noise : float, str, optional
         LQG: the estimator's measurement-noise weight and process noise (eq. 12-16; the
         paper's 2^-6 and the workflow's reading of eq. 16 by default).
     outputs, shear_stress : str, bool, optional
         The measured wall shear (``build_model``): the workflow's, both components as
-        stresses, by default.  Only LQG measures.
+        stresses, by default.  Only the estimators measure.
     control_cutoff : tuple of int, optional
         (kx_max, kz_max): control every wave of :func:`control_waves`, each with its own
         model and gains (the disturbance's wave first), not only the disturbance's waves.
     min_growth : dict, optional
-        Keyword arguments of the min-growth designs (``order``, ``time_limit``,
-        ``decay_floor``, ...): :func:`~poiseuille_control.design.min_growth.
-        min_growth_feedback`.
+        The min-growth designs' options (:func:`design_wave`).
+    designs : list of WaveDesign, optional
+        Gains designed elsewhere (the workflow's gain artefacts), one per wave of
+        :func:`wave_indices`, in its order; designed here (:func:`design_wave`) if not given.
 
     Returns
     -------
@@ -233,46 +334,34 @@ def make_case(box: Box, disturbance: str, controller: str, N: int = 40,
     Raises
     ------
     InvalidValueError
-        If ``disturbance`` or ``controller`` is unknown.
+        If ``disturbance`` or ``controller`` is unknown, or ``designs`` does not match the
+        waves.
     """
-    if disturbance not in DISTURBANCES:
-        raise InvalidValueError(f"disturbance must be one of {DISTURBANCES}, got {disturbance!r}")
     if controller not in CONTROLLERS:
         raise InvalidValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
-    kz = 2 * np.pi / box.Lz if kz is None else kz
-    kx = (0.0 if disturbance == "vortices" else 2 * np.pi / box.Lx) if kx is None else kx
+    indices = wave_indices(box, disturbance, control_cutoff, both_waves)
 
-    def wave(alpha: float, beta: float) -> PlantModel:
-        return build_model(FlowParameters(alpha, beta, box.reynolds, N), outputs=outputs,
-                           shear_stress=shear_stress, discretisation=discretisation)
+    def wave(i: int, j: int) -> PlantModel:
+        params = FlowParameters(i * 2 * np.pi / box.Lx, j * 2 * np.pi / box.Lz, box.reynolds, N)
+        return build_model(params, outputs=outputs, shear_stress=shear_stress,
+                           discretisation=discretisation)
 
-    model = wave(kx, kz)
+    model = wave(*indices[0])
     x_worst = open_loop_bound(model).x_worst
     if controller == "ol":
         return Case(box, disturbance, controller, model, x_worst, None, noise_fraction, seed)
-    waves = [(model, lqr(model, r).K_complex if K_complex is None else K_complex)]
-    if control_cutoff is not None:
-        others = [k for k in control_waves(box, *control_cutoff)
-                  if not np.allclose(k, (kx, kz))]
-        waves += [(m, lqr(m, r).K_complex) for m in (wave(a, b) for a, b in others)]
-    elif disturbance == "oblique" and both_waves:
-        mirror = wave(kx, -kz)
-        waves.append((mirror, lqr(mirror, r).K_complex))
-    estimators = ([lqe(m, s, process_noise).L_complex for m, _ in waves]
-                  if controller in OUTPUT_FEEDBACK else [])
-    designs = []
-    if controller.startswith("min_growth"):
-        options = dict(min_growth or {})
-        feedback = [min_growth_feedback(m, K, **options) for m, K in waves]
-        waves = [(m, d.gain) for (m, _), d in zip(waves, feedback, strict=True)]
-        designs = [f"K: {d.reason}" for d in feedback]
-        if controller == "min_growth_of":
-            estimated = [min_growth_estimator(m, L, **options)
-                         for (m, _), L in zip(waves, estimators, strict=True)]
-            estimators = [d.gain for d in estimated]
-            designs = [f"{k}; L: {d.reason}" for k, d in zip(designs, estimated, strict=True)]
-    return Case(box, disturbance, controller, model, x_worst, waves[0][1], noise_fraction,
-                seed, waves[1:], estimators, designs)
+    models = [model, *(wave(i, j) for i, j in indices[1:])]
+    if designs is None:
+        designs = [design_wave(m, controller, r, s, process_noise, min_growth) for m in models]
+    if len(designs) != len(models):
+        raise InvalidValueError(f"{len(designs)} wave designs for {len(models)} controlled "
+                                f"waves {indices}")
+    estimators = ([d.L_complex for d in designs] if controller in OUTPUT_FEEDBACK else [])
+    reasons = [d.reason for d in designs] if controller.startswith("min_growth") else []
+    return Case(box, disturbance, controller, model, x_worst, designs[0].K_complex,
+                noise_fraction, seed, [(m, d.K_complex) for m, d in zip(models[1:], designs[1:],
+                                                                       strict=True)],
+                estimators, reasons)
 
 
 class SumOfFeedbacks:

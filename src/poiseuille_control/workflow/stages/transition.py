@@ -27,7 +27,7 @@ from ...io.artefacts import read_h5, write_h5
 from ...io.atomic import write_text
 from ...report.tables import markdown_table, to_csv
 
-__all__ = ["COLUMNS", "read_record", "threshold_stage",
+__all__ = ["COLUMNS", "gain_stage", "read_record", "read_wave_design", "threshold_stage",
            "thresholds_table_stage", "transition_figures_stage", "write_record"]
 
 COLUMNS = ("controller", "disturbance", "reynolds", "E_threshold", "E_laminar", "E_turbulent",
@@ -126,6 +126,75 @@ def write_record(path: str | os.PathLike, identity: str, runs: Mapping[float, An
     os.replace(tmp, path)
 
 
+def gain_stage(output: str, controller: str, reynolds: float, box: dict, i: int, j: int,
+               N: int, discretisation: str, r: float, s: float = 2.0**-6,
+               process_noise: str = "tuned-outer", outputs: str = "both",
+               shear_stress: bool = True, min_growth: dict | None = None) -> None:
+    """The gains of one controlled wave of the transition box (one job per wave, cached).
+
+    Parameters
+    ----------
+    output : str
+        The artefact: ``K_complex``, and ``L_complex`` where the controller estimates; the
+        min-growth design's ``reason`` as an attribute.
+    controller : str
+        'lqr', 'lqg', 'min_growth' or 'min_growth_of'
+        (:func:`~poiseuille_control.cfd.dns.transition.design_wave`).
+    reynolds : float
+        R.
+    box : dict
+        ``Lx``, ``Lz`` (and the grid) of the DNS box.
+    i, j : int
+        The wave (i 2 pi / Lx, j 2 pi / Lz)
+        (:func:`~poiseuille_control.cfd.dns.transition.wave_indices`).
+    N, discretisation : int, str
+        The wave's linear model.
+    r, s, process_noise : float, float, str
+        The LQR weight; the estimator's noise weight and process noise (config ``lqe``).
+    outputs, shear_stress : str, bool, optional
+        The measured wall shear (config ``outputs``, ``shear_stress``).
+    min_growth : dict, optional
+        The min-growth designs' options (config ``studies.min_growth``).
+    """
+    from ...cfd.dns._library import FlowParameters, build_model
+    from ...cfd.dns.transition import design_wave
+
+    alpha, beta = int(i) * 2 * math.pi / float(box["Lx"]), int(j) * 2 * math.pi / float(box["Lz"])
+    model = build_model(FlowParameters(alpha, beta, float(reynolds), int(N)), outputs=outputs,
+                        shear_stress=bool(shear_stress), discretisation=discretisation)
+    options = {k: (tuple(v) if k == "starts" else v) for k, v in (min_growth or {}).items()}
+    design = design_wave(model, controller, float(r), float(s), process_noise, options)
+    if design.reason:
+        _LOG.info("min-growth design at (%g, %g): %s", alpha, beta, design.reason)
+    data = {"K_complex": design.K_complex}
+    if design.L_complex is not None:
+        data["L_complex"] = design.L_complex
+    write_h5(output, data, {"controller": controller, "alpha": alpha, "beta": beta,
+                            "reynolds": float(reynolds), "N": int(N), "r": float(r),
+                            "reason": design.reason})
+
+
+def read_wave_design(path: str | os.PathLike) -> Any:
+    """The :class:`~poiseuille_control.cfd.dns.transition.WaveDesign` of a
+    :func:`gain_stage` artefact.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The artefact.
+
+    Returns
+    -------
+    WaveDesign
+        Its gains and reason.
+    """
+    from ...cfd.dns.transition import WaveDesign
+
+    data, attrs = read_h5(path)
+    return WaveDesign(np.asarray(data["K_complex"]), None if "L_complex" not in data
+                      else np.asarray(data["L_complex"]), str(attrs.get("reason", "")))
+
+
 def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                     reynolds: float, box: dict, dt: float, horizon: float, sample_every: int,
                     N: int, discretisation: str, r: float, noise_fraction: float, seed: int,
@@ -134,7 +203,7 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                     s: float = 2.0**-6,
                     process_noise: str = "tuned-outer", outputs: str = "both",
                     shear_stress: bool = True, control_cutoff: dict | None = None,
-                    min_growth: dict | None = None) -> None:
+                    min_growth: dict | None = None, gains: Sequence[str] | None = None) -> None:
     """Bisect the threshold E0 of one disturbance under one controller (module docstring).
 
     Parameters
@@ -192,6 +261,10 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
     min_growth : dict, optional
         The min-growth designs' options (config ``studies.min_growth``: ``order``,
         ``starts``, ``max_rounds``, ``decay_floor``).
+    gains : sequence of str, optional
+        The controlled waves' :func:`gain_stage` artefacts, in the order of
+        :func:`~poiseuille_control.cfd.dns.transition.wave_indices` (designed here if not
+        given).
     """
     from ...cfd.dns.thresholds import bisect_threshold, bracket_around
     from ...cfd.dns.transition import make_case, run_to_outcome
@@ -219,13 +292,21 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
     if control_cutoff is not None and controller != "ol":
         cutoff = (int(control_cutoff["kx"]), int(control_cutoff["kz"]))
         params["control_cutoff"] = {"kx": cutoff[0], "kz": cutoff[1]}
+    designs = None if not gains else [read_wave_design(path) for path in gains]
+    if designs:
+        digest = hashlib.sha256()
+        for d in designs:
+            for gain_matrix in (d.K_complex, d.L_complex):
+                if gain_matrix is not None:
+                    digest.update(np.ascontiguousarray(gain_matrix).tobytes())
+        params["gains"] = digest.hexdigest()  # the record is the search's with these gains
     identity = _identity(params)
     case = make_case(_box(box, reynolds), disturbance, controller, N=int(N),
                      discretisation=discretisation,
                      r=float(r), noise_fraction=float(noise_fraction), seed=int(seed),
                      s=float(s), process_noise=process_noise, outputs=outputs,
                      shear_stress=bool(shear_stress), control_cutoff=cutoff,
-                     min_growth=options)
+                     min_growth=options, designs=designs)
     for line in case.designs:
         _LOG.info("min-growth design: %s", line)
     crit = _criterion(criterion)
