@@ -212,7 +212,7 @@ def test_a_search_runs_on_its_gain_artefacts(tmp_path, monkeypatch):
     monkeypatch.setattr(transition, "run_to_outcome", lambda case, E0, *a, **k: (
         seen.append(case), _run(E0, "laminar"))[1])
     threshold_stage(**kw, gains=gains)
-    for (model, K), design, est in zip(seen[0].controlled, designs, seen[0].estimators,
+    for (_, K), design, est in zip(seen[0].controlled, designs, seen[0].estimators,
                                        strict=True):
         np.testing.assert_array_equal(K, design.K_complex)
         np.testing.assert_array_equal(est, design.L_complex)
