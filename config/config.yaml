@@ -116,7 +116,8 @@ transition:                  # transition thresholds by 3-D DNS (`make transitio
   N: 40                      # linear model of the controlled wave (worst state, gains)
   r: 128.0                   # LQR weight (= lqr.r, the paper's); LQG: lqe.s, lqe.process_noise
   controllers: [ol, lqr, lqg]  # on the disturbance's own wave(s): full information or LQG
-  ranks: 1                   # MPI ranks per job (the stage runs in-process: 1 only so far)
+  ranks: 1                   # MPI ranks per search (mpiexec; 2 ranks: 1.74x one, but 2 searches
+                             # at once beat that on 2 cores: docs/dns.md)
   runtime: 240               # minutes per bisection (Snakemake resource)
   dt: 0.1                    # laminar E(t) agrees with dt = 0.05 to 5 digits (docs/transition.md)
   fine_dt: 0.05              # the fine search: finer grid and half the time step ...

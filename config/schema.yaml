@@ -292,7 +292,7 @@ properties:
         items: {enum: [ol, lqr, lqg, min_growth, min_growth_of]}
         minItems: 1
         uniqueItems: true
-      ranks: {type: integer, minimum: 1, maximum: 1}
+      ranks: {type: integer, minimum: 1}
       runtime: {type: integer, minimum: 1}
       dt: {$ref: "#/definitions/positive"}
       fine_dt: {$ref: "#/definitions/positive"}   # the fine search's dt (default: dt)

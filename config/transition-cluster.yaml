@@ -7,6 +7,7 @@ transition:
   reynolds: 5000.0
   controllers: [ol, lqr, lqg, min_growth, min_growth_of]
   fine_controllers: [ol, lqr, lqg, min_growth, min_growth_of]
+  ranks: 4                   # MPI ranks (cores) per search: the finer grids split 4 ways
   runtime: 2880              # minutes per bisection
   dt: 0.05
   fine_dt: 0.025

@@ -221,3 +221,28 @@ def test_a_search_runs_on_its_gain_artefacts(tmp_path, monkeypatch):
                         "L_complex": designs[0].L_complex})
     threshold_stage(**kw, gains=gains)
     assert len(seen) == 2  # new gains: the record's run is not taken
+
+
+@pytest.mark.slow
+def test_a_search_on_two_mpi_ranks_reproduces_one(tmp_path):
+    """ranks = 2: the stage reruns itself under mpiexec, rank 0 writes; the same runs, the
+    same outcomes and histories as on one rank (the DNS sums its diagnostics over ranks)."""
+    pytest.importorskip("dedalus", reason="Dedalus 3 not installed (make install-dns)")
+    out = {}
+    for ranks in (1, 2):
+        kw = _search(tmp_path, controller="lqr", disturbance="oblique",
+                     output=str(tmp_path / f"ranks{ranks}.h5"),
+                     record=str(tmp_path / "records" / f"ranks{ranks}.checkpoint.h5"),
+                     box={"Lx": 2 * np.pi, "Lz": 2 * np.pi, "nx": 8, "ny": 24, "nz": 8},
+                     criterion={"turbulent_energy": 2e-5, "turbulent_time": 0.0,
+                                "laminar_fraction": 0.1, "decay_fraction": 0.1},
+                     bracket={"E_low": 1e-4, "E_high": 1e-3, "rel_width": 0.1,
+                              "max_runs": 2})  # turbulent at once: E_low / 4 next
+        threshold_stage(**kw, ranks=ranks)
+        out[ranks], attrs = read_h5(kw["output"])
+        assert attrs["ranks"] == ranks
+        assert not list((tmp_path / "records").glob("*.json"))  # the arguments' file is gone
+    np.testing.assert_array_equal(out[2]["E0"], out[1]["E0"])
+    np.testing.assert_array_equal(out[2]["outcome"], out[1]["outcome"])
+    assert list(out[1]["outcome"]) == [b"turbulent", b"turbulent"]
+    np.testing.assert_allclose(out[2]["turbulent/E"], out[1]["turbulent/E"], rtol=1e-9)

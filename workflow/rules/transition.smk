@@ -25,7 +25,7 @@ rule transition_threshold:
         controller="|".join(TR_CONTROLLERS),
         disturbance="|".join(TR_DISTURBANCES),
         resolution="base|fine",
-    threads: 1
+    threads: TRANSITION["ranks"]  # one core per MPI rank
     resources:
         mpi=TRANSITION["ranks"],
         runtime=TRANSITION["runtime"],  # minutes, the whole bisection
@@ -59,6 +59,7 @@ rule transition_threshold:
         min_growth=TR_MIN_GROWTH,
         criterion=TRANSITION["criterion"],
         bracket=TRANSITION["bracket"],
+        ranks=TRANSITION["ranks"],
     script:
         "../scripts/stage.py"
 

@@ -26,6 +26,7 @@ import numpy as np
 from ...io.artefacts import read_h5, write_h5
 from ...io.atomic import write_text
 from ...report.tables import markdown_table, to_csv
+from ..mpi_stage import is_writer, relaunch, under_mpi, world_size
 
 __all__ = ["COLUMNS", "gain_stage", "read_record", "read_wave_design", "threshold_stage",
            "thresholds_table_stage", "transition_figures_stage", "write_record"]
@@ -203,7 +204,8 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                     s: float = 2.0**-6,
                     process_noise: str = "tuned-outer", outputs: str = "both",
                     shear_stress: bool = True, control_cutoff: dict | None = None,
-                    min_growth: dict | None = None, gains: Sequence[str] | None = None) -> None:
+                    min_growth: dict | None = None, gains: Sequence[str] | None = None,
+                    ranks: int = 1) -> None:
     """Bisect the threshold E0 of one disturbance under one controller (module docstring).
 
     Parameters
@@ -265,7 +267,15 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
         The controlled waves' :func:`gain_stage` artefacts, in the order of
         :func:`~poiseuille_control.cfd.dns.transition.wave_indices` (designed here if not
         given).
+    ranks : int, optional
+        MPI ranks per DNS: above 1 the stage reruns itself under ``mpiexec``
+        (:mod:`~poiseuille_control.workflow.mpi_stage`); rank 0 writes.
     """
+    if int(ranks) > 1 and not under_mpi():
+        kwargs = {k: v for k, v in locals().items() if k != "ranks"}
+        relaunch("transition.threshold_stage", kwargs | {"gains": list(gains or [])},
+                 int(ranks), Path(record).with_name(Path(record).name + ".args.json"))
+        return
     from ...cfd.dns.thresholds import bisect_threshold, bracket_around
     from ...cfd.dns.transition import make_case, run_to_outcome
 
@@ -322,7 +332,8 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                       result.outcome, result.t[-1], np.max(result.E), np.max(result.shear),
                       result.seconds)
             done[E0] = result
-            write_record(record, identity, done)
+            if is_writer():
+                write_record(record, identity, done)
         return done[E0].outcome
 
     b = {k: bracket[k] for k in ("expand", "max_expansions", "max_runs") if k in bracket}
@@ -337,6 +348,8 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
             ends |= {f"{kind}/E0": E0, f"{kind}/t": end.t, f"{kind}/E": end.E,
                      f"{kind}/shear": end.shear,
                      f"{kind}/outcome": np.array(end.outcome, dtype="S16")}
+    if not is_writer():
+        return
     write_h5(output, {
         "E0": np.array([e for e, _ in result.runs], dtype=float),
         "outcome": np.array([o for _, o in result.runs], dtype="S16"),
@@ -344,7 +357,7 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
         "E_laminar": result.E_laminar, "E_turbulent": result.E_turbulent,
         "E_threshold": result.E_threshold, **ends,
     }, params | {"status": result.status, "rel_width_reached": result.rel_width,
-                 "designs": list(case.designs)})
+                 "designs": list(case.designs), "ranks": world_size()})
 
 
 def thresholds_table_stage(inputs: Sequence[str], csv_path: str, md_path: str) -> None:
