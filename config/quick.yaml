@@ -112,7 +112,6 @@ transition:                  # one tiny bisection step per job: wiring, not thre
   runtime: 10
   dt: 0.05
   fine_dt: 0.05
-  control_cutoff: {kx: 1, kz: 1}   # every wave up to (1, 1) controlled: the wiring
   horizon: 1.0
   sample_every: 5
   disturbances:
