@@ -381,7 +381,8 @@ def _min_growth(args: argparse.Namespace) -> dict:
         "system": "estimator" if args.estimator else "state-feedback",
         "theta": design.theta, "theta_lower": design.theta_lower,
         "theta_upper": design.theta_upper, "t_max": design.t_max,
-        "slowest_pole": design.slowest_pole, "peak_input": design.peak_input,
+        "slowest_pole": design.slowest_pole, "stationarity": design.stationarity,
+        "peak_input": design.peak_input,
         "start": design.start, "reason": design.reason, "decay_floor": design.decay_floor,
         "max_effort": design.max_effort, "refined_slowest_pole": design.refined_slowest_pole,
         "gamma_reduced": design.gamma, "theta_lmi": design.theta_lmi,
@@ -402,7 +403,8 @@ def _min_growth_text(result: dict) -> list[str]:
             f"({origin}), peak input {result['peak_input']:.4g}",
             f"why: {result['reason']} (decay floor {result['decay_floor']:g})",
             f"certified theta in [{result['theta_lower']:.10g}, {result['theta_upper']:.10g}], "
-            f"slowest pole Re = {result['slowest_pole']:.6g}",
+            f"slowest pole Re = {result['slowest_pole']:.6g}, stationarity "
+            f"{result['stationarity']:.2g} (Clarke, in the design's directions)",
             f"{lq.upper()}: theta = {result[f'theta_{lq}']:.6f}, "
             f"peak input {result[f'peak_input_{lq}']:.4g}",
             f"LMI (order {result['order']}): gamma_reduced = {result['gamma_reduced']:.6g} "

@@ -410,3 +410,46 @@ def test_the_unavoidable_rate_identity_holds_exactly_for_galerkin_mass_forms(dis
     else:
         assert interior_input > 1e-2
         assert abs(rho - open_loop) > 1e-2 * abs(open_loop)
+
+
+def test_the_least_convex_combination_of_gradients():
+    """Clarke stationarity of min max_j f_j s.t. c_k >= 0: 0 when the active gradients
+    cancel or a constraint's gradient balances them, else the least norm."""
+    assert mg.min_norm_combination([[1.0, 0.0], [-1.0, 0.0]]) == pytest.approx(0, abs=1e-9)
+    assert mg.min_norm_combination([[1.0, 0.0], [0.0, 1.0]]) == pytest.approx(math.sqrt(0.5))
+    assert mg.min_norm_combination([[3.0, 4.0]]) == pytest.approx(5.0)
+    # a constraint c >= 0 whose gradient is the objective's: stationary (grad f = mu grad c)
+    assert mg.min_norm_combination([[1.0, 0.0]], [[2.0, 0.0]]) == pytest.approx(0, abs=1e-9)
+    # ... but not one pointing the other way (mu >= 0) or across
+    assert mg.min_norm_combination([[1.0, 0.0]], [[-1.0, 0.0]]) == pytest.approx(1.0)
+    assert mg.min_norm_combination([[1.0, 1.0]], [[0.0, 1.0]]) == pytest.approx(1.0)
+
+
+def test_the_stationarity_measure_is_the_slope_theta_can_still_fall_along():
+    """At an LQ gain (one active peak, no floor) the measure is ||d theta / dK|| ||K|| /
+    theta: a step of relative size h against the gradient lowers theta by about h times the
+    measure (relative), as finite differences of the true theta show."""
+    A, B = random_system(1)
+    K = B.conj().T @ sla.solve_continuous_are(A, B, np.eye(4), np.eye(1))
+    measure = mg.stationarity(A, B, K)
+    theta = mg.growth(A - B @ K)[0]
+    t = max(mg.local_peaks(A - B @ K), key=lambda p: p[1])[0]
+    _, g = mg.epsilon_gradient(A, B, K, t)
+    h = 1e-5
+    step = -h * np.linalg.norm(K) * g / np.linalg.norm(g)
+    slope = (theta - mg.growth(A - B @ (K + step))[0]) / (h * theta)
+    assert measure > 1.0 and slope == pytest.approx(measure, rel=1e-3)
+
+
+def test_a_refinement_that_reaches_the_floor_goes_on_along_it():
+    """The loops of random systems reach the decay floor on the way down; SLSQP aims
+    FLOOR_MARGIN inside it, so rounds go on there: theta lower and the stationarity measure
+    smaller than where the refinement used to stop (rounds refused for a 1e-14 breach)."""
+    A, B = random_system(0)
+    K0 = B.conj().T @ sla.solve_continuous_are(A, B, np.eye(4), np.eye(1))
+    refined = mg.refine_gain(A, B, K0, decay_floor=0.5, max_rounds=40)
+    floor = 0.5 * refined.decay_rate_start
+    assert refined.decay_rate >= floor
+    assert refined.decay_rate <= floor * (1 + 10 * mg.FLOOR_MARGIN)  # on the floor
+    assert refined.theta < 0.9 * 183.7  # where the refinement stopped with no margin
+    assert mg.stationarity(A, B, refined.K, floor=floor) < 0.5 * mg.stationarity(A, B, K0)

@@ -46,10 +46,12 @@ __all__ = [
     "LMI_RESIDUAL_MAX", "GAMMA_RTOL", "SOLVER", "ACCEPTED_STATUSES",
     "GrowthCertificate", "check_certificate", "growth_lmi", "growth", "Refinement", "MAX_ROUNDS",
     "refine_gain", "epsilon_gradient", "modal_epsilon_gradients", "PEAK_FRACTION", "local_peaks",
-    "minimax_polish", "DECAY_FLOOR", "FLOOR_EIGENVALUES", "decay_rate", "decay_rate_gradients",
+    "minimax_polish", "DECAY_FLOOR", "FLOOR_EIGENVALUES", "FLOOR_MARGIN", "decay_rate",
+    "decay_rate_gradients",
     "output_peak", "unavoidable_rate", "reduction_basis",
     "reduced_lmi", "DEFAULT_ORDER", "GrowthDesign", "START_GAINS", "MAX_EFFORT", "NO_REFINEMENT",
-    "min_growth_feedback", "min_growth_estimator", "growth_design"
+    "min_growth_feedback", "min_growth_estimator", "growth_design", "STATIONARITY_TOL",
+    "ACTIVE_FRACTION", "min_norm_combination", "stationarity",
 ]
 
 
@@ -435,6 +437,11 @@ def local_peaks(M: NDArray, fraction: float = PEAK_FRACTION) -> list[tuple[float
 
 
 FLOOR_EIGENVALUES = 4  # the slowest eigenvalues constrained by the decay floor
+# SLSQP aims this far (relative) inside the floor: it may end a hair outside its target,
+# and a round that ends outside the floor itself is not kept, so with no margin a loop
+# that reached the floor could never move again (the refinement stopped there, measured on
+# random systems: theta 184 where a margin of 1e-4 reaches 110, docs/min_growth.md)
+FLOOR_MARGIN = 1e-4
 
 
 def decay_rate(M: NDArray) -> float:
@@ -505,9 +512,10 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
 
     With ``decay_floor`` f the loop's decay rate -max Re lambda stays at least f times K0's:
     the slowest eigenvalues (:func:`decay_rate_gradients`) are constraints of every SLSQP
-    step, and a round whose result breaks the floor (SLSQP may end slightly infeasible) is
-    not kept.  Without it (f = 0) the only rule is stability, and the minimax slides the
-    loop's slowest pole to the imaginary axis (theta does not see the decay rate).
+    step, aimed :data:`FLOOR_MARGIN` inside the floor, and a round whose result breaks the
+    floor (SLSQP may end slightly infeasible) is not kept.  Without it (f = 0) the only rule
+    is stability, and the minimax slides the loop's slowest pole to the imaginary axis
+    (theta does not see the decay rate).
 
     Parameters
     ----------
@@ -592,7 +600,7 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
                 key = x[:-1].tobytes()
                 if key not in decay_cache:
                     rates, grads = decay_rate_gradients(A, B, gain(x), V)
-                    decay_cache[key] = ((rates - floor) / rate_scale,
+                    decay_cache[key] = ((rates - floor * (1 + FLOOR_MARGIN)) / rate_scale,
                                         np.hstack([grads, np.zeros((len(rates), 1))])
                                         / rate_scale)
                 return decay_cache[key]
@@ -616,6 +624,96 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
         else:
             step *= 0.5
     return best_K, rounds, evaluations
+
+
+STATIONARITY_TOL = 1e-3  # a design whose stationarity measure is above this says so
+ACTIVE_FRACTION = 1e-3  # peaks within this fraction of theta (and rates of the floor) are active
+
+
+def min_norm_combination(G: NDArray, H: NDArray | None = None) -> float:
+    """min || sum_j l_j g_j - sum_k m_k h_k || over l >= 0, sum l = 1, m >= 0.
+
+    The rows g_j of ``G`` are the gradients of the active pieces of a max function, the rows
+    h_k of ``H`` those of active constraints c_k >= 0: zero exactly when the point is Clarke
+    stationary for min max_j f_j subject to c >= 0 (the KKT conditions of the epigraph
+    problem).  A small quadratic programme, solved by SLSQP.
+
+    Parameters
+    ----------
+    G : ndarray
+        One row per active piece (at least one).
+    H : ndarray, optional
+        One row per active constraint.
+
+    Returns
+    -------
+    float
+        The least norm.
+    """
+    G = np.atleast_2d(np.asarray(G, dtype=float))
+    H = np.zeros((0, G.shape[1])) if H is None else np.atleast_2d(np.asarray(H, dtype=float))
+    P = np.vstack([G, -H]).T  # columns: the g_j, then the -h_k
+    n_g, n = G.shape[0], G.shape[0] + H.shape[0]
+    if n == 1:
+        return float(np.linalg.norm(G[0]))
+    PtP = P.T @ P
+    z0 = np.r_[np.full(n_g, 1.0 / n_g), np.zeros(n - n_g)]
+    result = minimize(lambda z: z @ PtP @ z, z0, jac=lambda z: 2 * PtP @ z, method="SLSQP",
+                      bounds=[(0.0, None)] * n,
+                      constraints=[{"type": "eq", "fun": lambda z: z[:n_g].sum() - 1.0,
+                                    "jac": lambda z: np.r_[np.ones(n_g), np.zeros(n - n_g)]}],
+                      options={"maxiter": 200, "ftol": 1e-16})
+    z = np.clip(result.x, 0.0, None)
+    z[:n_g] /= z[:n_g].sum()
+    return float(np.linalg.norm(P @ z))
+
+
+def stationarity(A: NDArray, B: NDArray, K: NDArray, V: NDArray | None = None,
+                 floor: float = 0.0, active: float = ACTIVE_FRACTION) -> float:
+    """Clarke stationarity of theta(A - B (K + D V^H)) at D = 0, relative to the gradients.
+
+    The active peaks are the local maxima of epsilon(t) within ``active`` of theta; their
+    gradients in [Re D, Im D] (:func:`modal_epsilon_gradients`) and those of the slowest
+    rates within ``active`` of the decay ``floor`` (:func:`decay_rate_gradients`, the
+    minimax's constraints) give :func:`min_norm_combination`, divided by the largest peak
+    gradient's norm: 0 at a stationary point of the minimax of :func:`minimax_polish`, about
+    1 where one peak is active and nothing opposes its gradient.
+
+    Parameters
+    ----------
+    A, B : ndarray
+        The plant in energy coordinates.
+    K : ndarray
+        The gain (a stabilising one).
+    V : ndarray, optional
+        The directions in which the gain moves (the design's basis); None: every direction.
+    floor : float, optional
+        The smallest decay rate allowed (0: none).
+    active : float, optional
+        The relative tolerance of "active".
+
+    Returns
+    -------
+    float
+        The relative measure (NaN if the energy never grows: no peak).
+    """
+    A, B, K = (np.asarray(M, dtype=complex) for M in (A, B, K))
+    V = np.eye(A.shape[0]) if V is None else np.asarray(V)
+    peaks = local_peaks(A - B @ K)
+    theta = max(eps for _, eps in peaks)
+    times = [t for t, eps in peaks if eps >= (1 - active) * theta and t > 0]
+    if not times:
+        return math.nan  # the energy never grows: theta = 1 at t = 0, not a peak
+    _, grads = modal_epsilon_gradients(A, B, K, times, V)
+    G = np.array([np.concatenate([g.real.ravel(), g.imag.ravel()]) for g in grads])
+    H = None
+    if floor > 0:
+        rates, rate_grads = decay_rate_gradients(A, B, K, V)
+        near = rates <= floor * (1 + active)
+        if near.any():
+            H = rate_grads[near] / np.linalg.norm(rate_grads[near], axis=1, keepdims=True)
+    # d theta / dD scales as theta / ||K V||: relative to that, the measure is free of units
+    return min_norm_combination(G, H) * np.linalg.norm(K @ V) / theta
 
 
 # -- the input a gain needs -----------------------------------------------------------------
@@ -793,7 +891,10 @@ class GrowthDesign:
     -slowest_pole at least ``decay_floor`` times its start gain's (0: stability only), and
     ``reason`` says in one line why the kept gain is kept (with NO_REFINEMENT: the best
     refinement's theta and peak input, which the effort rule refused);
-    ``refined_slowest_pole`` holds every refinement's slowest pole.
+    ``refined_slowest_pole`` holds every refinement's slowest pole.  ``stationarity`` is the
+    kept gain's Clarke stationarity measure in the design's directions (:func:`stationarity`,
+    with its refinement's decay floor): at most :data:`STATIONARITY_TOL` at a stationary
+    minimax, and a refined gain's ``reason`` says "not stationary" above it.
 
     Parameters
     ----------
@@ -839,6 +940,8 @@ class GrowthDesign:
         Why the kept gain is kept.
     refined_slowest_pole : dict of str to float
         Every refinement's slowest pole.
+    stationarity : float
+        The kept gain's stationarity measure (NaN if its energy never grows).
     """
 
     gain: NDArray[np.complex128]
@@ -863,6 +966,7 @@ class GrowthDesign:
     decay_floor: float = 0.0
     reason: str = ""
     refined_slowest_pole: dict[str, float] = field(default_factory=dict)
+    stationarity: float = math.nan
 
 
 START_GAINS = ("lq", "lmi")
@@ -950,6 +1054,11 @@ def growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
     else:
         start, K, theta, t_max, peak = NO_REFINEMENT, K_lq, theta_lq, t_max_lq, peak_lq
         reason = _refusal(refined, peaks, max_effort, peak_lq)
+    floor = (0.0 if start == NO_REFINEMENT
+             else refined[start].decay_floor * refined[start].decay_rate_start)
+    measure = stationarity(A, B, K, basis, floor)
+    if start != NO_REFINEMENT and measure > STATIONARITY_TOL:  # (the LQ gain never is)
+        reason += f"; not stationary (measure {measure:.2g} > {STATIONARITY_TOL:g})"
     kept = diachronic_bound(A - B @ K)  # the same search as growth(): the same theta
     theta_lmi = math.nan
     if certificate is not None:
@@ -968,7 +1077,8 @@ def growth_design(A: NDArray, B: NDArray, K_lq: NDArray, order: int,
         seconds=time.perf_counter() - start_clock, theta_lower=kept.theta_lower,
         theta_upper=kept.theta_upper, slowest_pole=float(kept.eigenvalues.real.max()),
         decay_floor=float(decay_floor), reason=reason,
-        refined_slowest_pole={name: -ref.decay_rate for name, ref in refined.items()})
+        refined_slowest_pole={name: -ref.decay_rate for name, ref in refined.items()},
+        stationarity=measure)
 
 
 def _refusal(refined: dict[str, Refinement], peaks: dict[str, float], max_effort: float,

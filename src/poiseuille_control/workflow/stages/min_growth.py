@@ -56,7 +56,7 @@ log = logging.getLogger("min_growth")
 
 DESIGN_FIELDS = ("theta", "t_max", "peak_input", "gamma_reduced", "theta_lmi", "theta_lq",
                  "peak_input_lq", "unavoidable_rate", "order", "seconds", "theta_lower",
-                 "theta_upper", "slowest_pole", "decay_floor")
+                 "theta_upper", "slowest_pole", "decay_floor", "stationarity")
 # the artefact's name -> GrowthDesign's (gamma bounds the reduced loop only: docs/min_growth.md)
 _DESIGN_ATTRIBUTE = {"gamma_reduced": "gamma"}
 
