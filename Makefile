@@ -147,7 +147,8 @@ $(DNS_STAMP): $(STAMP) environment-dns.lock tools/install_dns.sh
 	touch $@
 
 test-dns: $(DNS_STAMP)
-	$(THREAD_ENV) NUMEXPR_NUM_THREADS=1 $(BIN)/python -m pytest -p no:xdist -q tests/cfd/dns
+	$(THREAD_ENV) NUMEXPR_NUM_THREADS=1 $(BIN)/python -m pytest -p no:xdist -q tests/cfd/dns \
+	  tests/workflow/test_transition_stage.py
 
 bench-dns: $(DNS_STAMP)
 	$(THREAD_ENV) NUMEXPR_NUM_THREADS=1 $(BIN)/python benchmarks/bench_dns.py

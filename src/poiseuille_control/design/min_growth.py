@@ -627,7 +627,7 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
 
 
 STATIONARITY_TOL = 1e-3  # a design whose stationarity measure is above this says so
-ACTIVE_FRACTION = 1e-3  # peaks within this fraction of theta (and rates of the floor) are active
+ACTIVE_FRACTION = 1e-2  # peaks within 1 % of theta (and rates of the floor) count as active
 
 
 def min_norm_combination(G: NDArray, H: NDArray | None = None) -> float:
