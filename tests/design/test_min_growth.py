@@ -423,6 +423,12 @@ def test_the_least_convex_combination_of_gradients():
     # ... but not one pointing the other way (mu >= 0) or across
     assert mg.min_norm_combination([[1.0, 0.0]], [[-1.0, 0.0]]) == pytest.approx(1.0)
     assert mg.min_norm_combination([[1.0, 1.0]], [[0.0, 1.0]]) == pytest.approx(1.0)
+    # free of the gradients' scale (the flow's are ~1e5: SLSQP's tolerances are absolute)
+    G = np.random.default_rng(0).standard_normal((4, 40))
+    assert mg.min_norm_combination(1e5 * G) == pytest.approx(
+        1e5 * mg.min_norm_combination(G), rel=1e-6)
+    samples = np.random.default_rng(1).dirichlet(np.ones(4), 20000)  # the simplex, densely
+    assert mg.min_norm_combination(G) <= np.linalg.norm(samples @ G, axis=1).min() + 1e-9
 
 
 def test_the_stationarity_measure_is_the_slope_theta_can_still_fall_along():

@@ -656,13 +656,16 @@ def min_norm_combination(G: NDArray, H: NDArray | None = None) -> float:
     n_g, n = G.shape[0], G.shape[0] + H.shape[0]
     if n == 1:
         return float(np.linalg.norm(G[0]))
-    PtP = P.T @ P
+    scale = np.linalg.norm(P, axis=0).max()
+    if scale == 0:
+        return 0.0
+    PtP = (P / scale).T @ (P / scale)  # unit scale: SLSQP's tolerances are absolute
     z0 = np.r_[np.full(n_g, 1.0 / n_g), np.zeros(n - n_g)]
     result = minimize(lambda z: z @ PtP @ z, z0, jac=lambda z: 2 * PtP @ z, method="SLSQP",
                       bounds=[(0.0, None)] * n,
                       constraints=[{"type": "eq", "fun": lambda z: z[:n_g].sum() - 1.0,
                                     "jac": lambda z: np.r_[np.ones(n_g), np.zeros(n - n_g)]}],
-                      options={"maxiter": 200, "ftol": 1e-16})
+                      options={"maxiter": 500, "ftol": 1e-14})
     z = np.clip(result.x, 0.0, None)
     z[:n_g] /= z[:n_g].sum()
     return float(np.linalg.norm(P @ z))
