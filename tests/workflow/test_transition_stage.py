@@ -115,15 +115,10 @@ def test_the_table_has_the_stated_columns_and_one_row_per_search(tmp_path):
 def test_one_bisection_step_with_the_dns_writes_its_artefact_and_resumes(tmp_path,
                                                                          monkeypatch):
     pytest.importorskip("dedalus", reason="Dedalus 3 not installed (make install-dns)")
-    kw = dict(output=str(tmp_path / "lqr_vortices.h5"),
-              record=str(tmp_path / "records" / "lqr_vortices.checkpoint.h5"),
-              controller="lqr", disturbance="vortices", reynolds=2000.0,
-              box={"Lx": 2 * np.pi, "Lz": 2 * np.pi / 2.044, "nx": 4, "ny": 24, "nz": 8},
-              dt=0.05, horizon=0.5, sample_every=5, N=16, discretisation="weak", r=128.0,
-              noise_fraction=0.01, seed=0,
-              criterion={"turbulent_energy": 1e-2, "turbulent_time": 50.0,
-                         "laminar_fraction": 0.1, "decay_fraction": 0.1},
-              bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1, "max_runs": 1})
+    kw = _search(tmp_path, output=str(tmp_path / "lqr_vortices.h5"),
+                 record=str(tmp_path / "records" / "lqr_vortices.checkpoint.h5"),
+                 controller="lqr",
+                 bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1, "max_runs": 1})
     threshold_stage(**kw)
     data, attrs = read_h5(kw["output"])
     assert attrs["status"] == "undecided" and list(data["E0"]) == [1e-7]
@@ -149,16 +144,11 @@ def test_the_fine_lqg_search_starts_around_the_base_searchs_bracket(tmp_path):
     write_h5(str(base), {"E0": np.array([2e-7, 2.2e-7]), "outcome": np.array([b"laminar",
              b"turbulent"]), "E_laminar": 2e-7, "E_turbulent": 2.2e-7,
              "E_threshold": math.sqrt(2e-7 * 2.2e-7)}, {"status": "converged"})
-    kw = dict(output=str(tmp_path / "lqg_vortices_fine.h5"),
-              record=str(tmp_path / "records" / "lqg_vortices_fine.checkpoint.h5"),
-              controller="lqg", disturbance="vortices", reynolds=2000.0,
-              box={"Lx": 2 * np.pi, "Lz": 2 * np.pi / 2.044, "nx": 4, "ny": 24, "nz": 8},
-              dt=0.05, horizon=0.5, sample_every=5, N=16, discretisation="weak", r=128.0,
-              noise_fraction=0.01, seed=0,
-              criterion={"turbulent_energy": 1e-2, "turbulent_time": 50.0,
-                         "laminar_fraction": 0.1, "decay_fraction": 0.1},
-              bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1, "max_runs": 1},
-              resolution="fine", start_from=str(base))
+    kw = _search(tmp_path, output=str(tmp_path / "lqg_vortices_fine.h5"),
+                 record=str(tmp_path / "records" / "lqg_vortices_fine.checkpoint.h5"),
+                 controller="lqg",
+                 bracket={"E_low": 1e-7, "E_high": 1e-4, "rel_width": 0.1, "max_runs": 1},
+                 resolution="fine", start_from=str(base))
     threshold_stage(**kw)
     data, attrs = read_h5(kw["output"])
     assert list(data["E0"]) == [pytest.approx(2e-7 / 1.1)]
