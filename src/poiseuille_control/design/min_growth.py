@@ -402,6 +402,12 @@ def modal_epsilon_gradients(A: NDArray, B: NDArray, K: NDArray, times: Sequence[
     return np.array(values), grads
 
 
+def _real_rows(grads: Sequence[NDArray]) -> NDArray:
+    """Complex gradients d/dD as rows of real gradients in x = [Re D, Im D] (D row by row),
+    the variables of :func:`minimax_polish`."""
+    return np.array([np.concatenate([g.real.ravel(), g.imag.ravel()]) for g in grads])
+
+
 def _parabolic_peak(epsilon: Callable, t: float, width: float = 0.02) -> float:
     """One parabolic step to the maximum of epsilon near t (through t, t +- width t): the
     peak value is insensitive to the time at first order, so one step tracks a moving peak."""
@@ -579,8 +585,7 @@ def minimax_polish(A: NDArray, B: NDArray, K0: NDArray, V: NDArray, max_iter: in
                 for j, t in enumerate(times):
                     times[j] = _parabolic_peak(bound.epsilon, t)
                 values, grads = modal_epsilon_gradients(A, B, K, times, V)
-                flat = [np.concatenate([g.real.ravel(), g.imag.ravel()]) for g in grads]
-                cache[key] = (values / scale, np.array(flat) / scale)
+                cache[key] = (values / scale, _real_rows(grads) / scale)
             return cache[key]
 
         ones = np.ones((len(times), 1))
@@ -673,14 +678,15 @@ def min_norm_combination(G: NDArray, H: NDArray | None = None) -> float:
 
 def stationarity(A: NDArray, B: NDArray, K: NDArray, V: NDArray | None = None,
                  floor: float = 0.0, active: float = ACTIVE_FRACTION) -> float:
-    """Clarke stationarity of theta(A - B (K + D V^H)) at D = 0, relative to the gradients.
+    """Clarke stationarity of theta(A - B (K + D V^H)) at D = 0, a relative slope.
 
     The active peaks are the local maxima of epsilon(t) within ``active`` of theta; their
     gradients in [Re D, Im D] (:func:`modal_epsilon_gradients`) and those of the slowest
     rates within ``active`` of the decay ``floor`` (:func:`decay_rate_gradients`, the
-    minimax's constraints) give :func:`min_norm_combination`, divided by the largest peak
-    gradient's norm: 0 at a stationary point of the minimax of :func:`minimax_polish`, about
-    1 where one peak is active and nothing opposes its gradient.
+    minimax's constraints) give :func:`min_norm_combination`, times ||K V|| / theta (the
+    scale of d theta / dD, so the measure is relative): 0 at a stationary point of the
+    minimax of :func:`minimax_polish`; otherwise the slope, relative in theta and in the
+    gain, at which theta can still fall (tested by finite differences).
 
     Parameters
     ----------
@@ -708,7 +714,7 @@ def stationarity(A: NDArray, B: NDArray, K: NDArray, V: NDArray | None = None,
     if not times:
         return math.nan  # the energy never grows: theta = 1 at t = 0, not a peak
     _, grads = modal_epsilon_gradients(A, B, K, times, V)
-    G = np.array([np.concatenate([g.real.ravel(), g.imag.ravel()]) for g in grads])
+    G = _real_rows(grads)
     H = None
     if floor > 0:
         rates, rate_grads = decay_rate_gradients(A, B, K, V)

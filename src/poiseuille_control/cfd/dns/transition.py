@@ -37,7 +37,8 @@ from .thresholds import Criterion
 from .timestepping import InitialState
 
 __all__ = ["CONTROLLERS", "DISTURBANCES", "Case", "RunResult", "SumOfFeedbacks", "WaveDesign",
-           "control_waves", "design_wave", "make_case", "run_to_outcome", "wave_indices"]
+           "control_waves", "design_wave", "make_case", "run_to_outcome", "wave_indices",
+           "wave_model"]
 
 LOGGER = logging.getLogger(__name__)
 CONTROLLERS = ("ol", "lqr", "lqg", "min_growth", "min_growth_of")
@@ -218,6 +219,33 @@ def wave_indices(box: Box, disturbance: str, control_cutoff: tuple[int, int] | N
     return [own, (1, -1)] if disturbance == "oblique" and both_waves else [own]
 
 
+def wave_model(Lx: float, Lz: float, reynolds: float, i: int, j: int, N: int = 40,
+               discretisation: str = "weak", outputs: str = "both", shear_stress: bool = True
+               ) -> PlantModel:
+    """The linear model (eq. 5) of the box's wave (i 2 pi / Lx, j 2 pi / Lz).
+
+    Parameters
+    ----------
+    Lx, Lz : float
+        The box's periods.
+    reynolds : float
+        R.
+    i, j : int
+        The wave's indices (:func:`wave_indices`).
+    N, discretisation, outputs, shear_stress : int, str, str, bool, optional
+        The model (``build_model``): the paper's design model measuring both wall shear
+        stresses, by default.
+
+    Returns
+    -------
+    PlantModel
+        The wave's model.
+    """
+    params = FlowParameters(i * 2 * np.pi / Lx, j * 2 * np.pi / Lz, reynolds, N)
+    return build_model(params, outputs=outputs, shear_stress=shear_stress,
+                       discretisation=discretisation)
+
+
 @dataclass(frozen=True)
 class WaveDesign:
     """The gains of one controlled wave.
@@ -342,9 +370,8 @@ def make_case(box: Box, disturbance: str, controller: str, N: int = 40,
     indices = wave_indices(box, disturbance, control_cutoff, both_waves)
 
     def wave(i: int, j: int) -> PlantModel:
-        params = FlowParameters(i * 2 * np.pi / box.Lx, j * 2 * np.pi / box.Lz, box.reynolds, N)
-        return build_model(params, outputs=outputs, shear_stress=shear_stress,
-                           discretisation=discretisation)
+        return wave_model(box.Lx, box.Lz, box.reynolds, i, j, N, discretisation, outputs,
+                          shear_stress)
 
     model = wave(*indices[0])
     x_worst = open_loop_bound(model).x_worst

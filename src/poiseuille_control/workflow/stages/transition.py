@@ -51,6 +51,11 @@ def _criterion(levels: Mapping[str, Any]) -> Any:
     return Criterion(**{k: None if v in (None, "None") else float(v) for k, v in levels.items()})
 
 
+def _min_growth_options(min_growth: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The min-growth designs' keyword arguments from the config (``starts`` as a tuple)."""
+    return {k: (tuple(v) if k == "starts" else v) for k, v in (min_growth or {}).items()}
+
+
 def _identity(params: Mapping[str, Any]) -> str:
     from ..stage_code import stage_code
 
@@ -157,14 +162,13 @@ def gain_stage(output: str, controller: str, reynolds: float, box: dict, i: int,
     min_growth : dict, optional
         The min-growth designs' options (config ``studies.min_growth``).
     """
-    from ...cfd.dns._library import FlowParameters, build_model
-    from ...cfd.dns.transition import design_wave
+    from ...cfd.dns.transition import design_wave, wave_model
 
-    alpha, beta = int(i) * 2 * math.pi / float(box["Lx"]), int(j) * 2 * math.pi / float(box["Lz"])
-    model = build_model(FlowParameters(alpha, beta, float(reynolds), int(N)), outputs=outputs,
-                        shear_stress=bool(shear_stress), discretisation=discretisation)
-    options = {k: (tuple(v) if k == "starts" else v) for k, v in (min_growth or {}).items()}
-    design = design_wave(model, controller, float(r), float(s), process_noise, options)
+    model = wave_model(float(box["Lx"]), float(box["Lz"]), float(reynolds), int(i), int(j),
+                       int(N), discretisation, outputs, bool(shear_stress))
+    alpha, beta = model.params.alpha, model.params.beta
+    design = design_wave(model, controller, float(r), float(s), process_noise,
+                         _min_growth_options(min_growth))
     if design.reason:
         _LOG.info("min-growth design at (%g, %g): %s", alpha, beta, design.reason)
     data = {"K_complex": design.K_complex}
@@ -296,7 +300,7 @@ def threshold_stage(output: str, record: str, controller: str, disturbance: str,
                    "shear_stress": shear_stress}
     options = None
     if controller.startswith("min_growth"):
-        options = {k: (tuple(v) if k == "starts" else v) for k, v in (min_growth or {}).items()}
+        options = _min_growth_options(min_growth)
         params["min_growth"] = dict(min_growth or {})
     cutoff = None
     if control_cutoff is not None and controller != "ol":
